@@ -55,14 +55,16 @@ class Denoiser(nn.Module):
             outputs.append(out)
         return outputs, state
 
-    def channels(self, seq: Sequence) -> list[str]:
-        return self.impl.channels(seq.meta.contents, seq.channels)
+    def channels(self, seq: Sequence, full_pipeline: bool = False) -> list[str]:
+        """The channels this method reads of ``seq``: what its ``contents`` need (specular, emission...), or every
+        channel any scene could need with ``full_pipeline`` (what modelling only the scene's needs saves)."""
+        return self.impl.channels(None if full_pipeline else seq.meta.contents, seq.channels)
 
     @torch.no_grad()
-    def run_sequence(self, seq: Sequence, dtype: torch.dtype = torch.float32
+    def run_sequence(self, seq: Sequence, dtype: torch.dtype = torch.float32, full_pipeline: bool = False
                      ) -> Iterator[tuple[int, Tensor, float]]:
         """Yield (index, output, milliseconds) per frame; only the channels the method needs are read."""
-        names = self.channels(seq)
+        names = self.channels(seq, full_pipeline)
         params = self.params()
         state = None
         for i in range(len(seq)):

@@ -14,13 +14,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, required=True, help="output .onnx file")
     p.add_argument("--fp16", action="store_true", help="float16 weights and I/O")
     p.add_argument("--opset", type=int, default=18, help="ONNX opset (default 18)")
+    p.add_argument("--dynamo", action="store_true",
+                   help="SVGF/A-SVGF: export through torch.export instead of TorchScript tracing (same graph, ~10x slower)")
 
 
 def run(args: argparse.Namespace) -> int:
     if args.method:
         from .onnx_filters import export_filter
 
-        path = export_filter(args.method, args.out, params=args.params, bake=args.bake_params, opset=args.opset, fp16=args.fp16)
+        path = export_filter(args.method, args.out, params=args.params, bake=args.bake_params, opset=args.opset,
+                             fp16=args.fp16, dynamo=args.dynamo)
     else:
         if args.checkpoint is None:
             raise SystemExit("rtdenoise export: give a CHECKPOINT or --method")

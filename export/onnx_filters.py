@@ -1,4 +1,4 @@
-"""ONNX export of the classical filters: one frame step of SVGF or A-SVGF with the history as explicit I/O.
+"""ONNX export of the classical filters: one frame step of SVGF, A-SVGF or ReLAX with the history as explicit I/O.
 
 The pure ``step(frame, state, params)`` of :mod:`rtdenoise.denoise` takes dataclasses and ``state=None`` on the
 first frame. A graph takes flat tensors, so this module is the adapter: it flattens the state dataclass into named
@@ -8,19 +8,22 @@ and replaces ``state=None`` by a ``prev_valid`` flag (B, 1, 1, 1): both the firs
 computed and ``where(prev_valid > 0.5, temporal, first)`` picks one, so ONE graph serves the first frame, camera cuts
 and later frames, and garbage in an invalid history can never leak (where, not a blend: 0 * NaN is NaN).
 
-The filters' passes are reused as they are; two pieces of the torch steps are rewritten here branch-free, with
-identical results (tested): SVGF's variance estimate skips the 7x7 spatial pass in Python when no pixel is young
-(``bool(young.any())``, a data-dependent branch torch.export cannot trace), here it always runs and ``where`` keeps
-the temporal variance; and the camera inverse (``torch.linalg.inv``, no ONNX op) is translated to a closed-form
-4x4 cofactor inverse.
+The filters' passes are reused as they are; what the torch steps decide on the host is done branch-free, with
+identical results (tested): SVGF's variance estimate and ReLAX's history fix and variance skip work in Python when
+no pixel is young (``bool(young.any())``); here they take ``shortcut=False`` and always run, ``where`` selecting.
+A-SVGF's per-pixel adaptive level count compacts the active pixels into lists of data-dependent length on the
+torch path; here it is the dense masked form (:func:`rtdenoise.denoise.asvgf.adaptive_atrous.dense_adaptive_atrous`:
+every level for all pixels, each pixel keeping level i's result where its count exceeds i), equal to it.
+The camera inverse (``torch.linalg.inv``, no ONNX op) is translated to a closed-form 4x4 cofactor inverse.
 
 Params: knobs (continuous) are graph inputs by default, 0-dim float32 named as in the params dataclass, so an engine
 slider changes them without re-export; ``bake=True`` makes them constants. Settings (level counts, switches, the
 history cap) are Python values and are always baked: a different level count is a different graph.
-A-SVGF's per-pixel adaptive level count compacts the active pixels into a list of data-dependent length
-(``nonzero``/``index_select``) and counts them on the host (``int(hit.sum())``): that does not export, so A-SVGF is
-exported with ``adaptive_levels=False`` (every hit pixel gets ``levels`` a-trous levels, the asvgf-fixed variant).
-ReLAX is not exported yet (see docs/ENGINE.md).
+
+Export path: TorchScript tracing (``torch.onnx.export(..., dynamo=False)``, ~10-25 s a graph here) by default;
+``dynamo=True`` is the torch.export path (2-3 min a graph). A trace records Python values computed from tensors as
+constants, so :func:`export_filter` fails on any TracerWarning outside a short list of size tests that hold for
+every H, W >= 4 (``TRACE_OK``), and the parity tests run two resolutions from one file.
 
 Output: the filters work at input (render) size; the graph's ``output`` has the input's size. Upscaling to a larger
 display size is the caller's (``rtdenoise denoise`` applies the same jitter-aware bicubic as the torch path).
@@ -31,6 +34,9 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import json
+import linecache
+import math
+import warnings
 from pathlib import Path
 
 import torch
@@ -38,24 +44,34 @@ from torch import Tensor, nn
 
 import rtdenoise
 from rtdenoise.denoise import method as method_module
+from rtdenoise.denoise.asvgf.adaptive_atrous import dense_adaptive_atrous, level_count
 from rtdenoise.denoise.asvgf.gradients import gradient_lambda
 from rtdenoise.denoise.common.color import luminance
 from rtdenoise.denoise.common.inputs import prepare
 from rtdenoise.denoise.common.precision import storer
 from rtdenoise.denoise.common.reproject import PrevGeometry
+from rtdenoise.denoise.relax.demodulate import split as relax_split
+from rtdenoise.denoise.relax.step import finish as relax_finish, prepass_signals
+from rtdenoise.denoise.relax.temporal import fresh, temporal as relax_temporal
 from rtdenoise.denoise.svgf.atrous import atrous
-from rtdenoise.denoise.svgf.filter_moments import spatial_estimate, temporal_variance
+from rtdenoise.denoise.svgf.filter_moments import estimate_variance
 from rtdenoise.denoise.svgf.modulate import modulate
 from rtdenoise.denoise.svgf.reproject import sample_moments, temporal_accumulate
 from rtdenoise.frame import Camera, Frame
 
 from .onnx_network import EXPORT_FORMAT, EXPORT_VERSION
 
-EXPORTABLE = ("svgf", "asvgf")
+EXPORTABLE = ("svgf", "asvgf", "relax")
 # Frame buffers every filter graph reads (format-v1 names); the optional ones may be fed as zeros, which gives the
 # same result as the torch step without them (emission 0 adds nothing, specular_albedo 0 leaves the albedo factor).
 FRAME_INPUTS = ("color", "albedo", "specular_albedo", "emission", "normal", "depth", "position", "motion")
 OPTIONAL_INPUTS = ("albedo", "specular_albedo", "emission", "motion")
+# ReLAX reads the diffuse/specular split, their hit distances and roughness. Only emission and motion may be zeros:
+# a missing albedo, roughness or hit distance means 1 on the torch path, not 0.
+RELAX_FRAME_INPUTS = ("color", "albedo", "specular_albedo", "emission", "normal", "depth", "position", "motion",
+                      "roughness", "diffuse", "specular", "diffuse_hitdist", "specular_hitdist")
+RELAX_OPTIONAL = ("emission", "motion")
+FRAME_CHANNELS = {"depth": 1, "motion": 2, "roughness": 1, "diffuse_hitdist": 1, "specular_hitdist": 1}
 CAMERA_INPUTS = ("camera_to_world", "fov_x")
 # state tensor -> (channels or shape tag, meaning); "img" tensors are (B, C, H, W) at input size
 SVGF_STATE = {
@@ -67,11 +83,33 @@ SVGF_STATE = {
     "hit": (1, "1 where the pixel hit a surface with finite G-buffers, else 0"),
 }
 ASVGF_STATE = {**SVGF_STATE, "luminance": (1, "luminance of this frame's sanitised noisy colour (gradient baseline)")}
+RELAX_STATE = {
+    "diffuse": (9, "diffuse history, packed: slow colour 0:3 and fast colour 3:6 (demodulated by NRD's diffuse "
+                   "factor, linear), luminance moments (L, L^2) 6:8, history length 8:9; the clamped temporal "
+                   "result (after history fix and clamp, before anti-firefly and the a-trous)"),
+    "specular": (9, "the same for the specular signal (slow/fast history capped at max_accumulated_frames_specular "
+                    "/ fast_history_frames)"),
+    "depth": SVGF_STATE["depth"],
+    "normal": SVGF_STATE["normal"],
+    "hit": SVGF_STATE["hit"],
+}
 TAIL_STATE = {
     "jitter": ("(B, 2)", "this frame's jitter (input pixels)"),
     "camera_to_world": ("(B, 4, 4)", "this frame's camera-to-world, float64 (Mitsuba convention)"),
     "fov_x": ("(B,)", "this frame's horizontal field of view, degrees, float64"),
 }
+FRAME_INDEX_DOC = ("ReLAX: this frame's number (B,) int64, seeds the prepass's per-pixel kernel rotation (the torch "
+                   "step uses Frame.index, the frame's position in its sequence)")
+# TracerWarnings whose traced constant is right for every input the graph accepts (H, W >= 4): a size test on
+# image axes (gbuffer fwidth: axis length < 2), a channel-count test (reprojection: object id packed or not), and
+# ReLAX's "pre-pass off" test on its radius setting scaled by H / radius_reference_height (its sign is the
+# setting's at every H)
+TRACE_OK = ("if n < 2:", "if v.shape[1] > nh + 5:", "if radius <= 0:")
+
+
+def image_state(method: str) -> dict[str, tuple[int, str]]:
+    """State tensors of size (B, C, H, W): name -> (C, meaning)."""
+    return {"svgf": SVGF_STATE, "asvgf": ASVGF_STATE, "relax": RELAX_STATE}[method]
 
 
 # --- the camera inverse as ONNX ops ------------------------------------------------------------------------
@@ -85,31 +123,73 @@ def _det3(rows, cols):
     return terms
 
 
-def _onnx_inverse4(a):
-    """Translation of aten.linalg_inv for (B, 4, 4): adjugate / determinant, from the 16 cofactors."""
-    from onnxscript import opset18 as op
-
-    flat = op.Reshape(a, op.Constant(value_ints=[-1, 16]))
-    one = op.Constant(value_ints=[1])
-    m = [op.Slice(flat, op.Constant(value_ints=[k]), op.Constant(value_ints=[k + 1]), one) for k in range(16)]
+def _adjugate_det(m, mul, add, sub, neg):
+    """Adjugate (16 entries, row-major, adj[i][j] = cof[j][i]) and determinant of a 4x4 given as its 16 entries
+    ``m`` (row-major), built with the given ops (onnxscript values or TorchScript graph values)."""
 
     def cofactor(i, j):
         rows = [r for r in range(4) if r != i]
         cols = [c for c in range(4) if c != j]
         acc = None
         for sign, (p, q, r) in _det3(rows, cols):
-            t = op.Mul(op.Mul(m[p], m[q]), m[r])
+            t = mul(mul(m[p], m[q]), m[r])
             if acc is None:
-                acc = t if sign > 0 else op.Neg(t)
+                acc = t if sign > 0 else neg(t)
             else:
-                acc = op.Add(acc, t) if sign > 0 else op.Sub(acc, t)
-        return acc if (i + j) % 2 == 0 else op.Neg(acc)
+                acc = add(acc, t) if sign > 0 else sub(acc, t)
+        return acc if (i + j) % 2 == 0 else neg(acc)
 
     cof = [[cofactor(i, j) for j in range(4)] for i in range(4)]
-    det = op.Add(op.Add(op.Mul(m[0], cof[0][0]), op.Mul(m[1], cof[0][1])),
-                 op.Add(op.Mul(m[2], cof[0][2]), op.Mul(m[3], cof[0][3])))
-    adj = op.Concat(*[cof[j][i] for i in range(4) for j in range(4)], axis=1)  # adj[i][j] = cof[j][i]
-    return op.Reshape(op.Div(adj, det), op.Shape(a))
+    det = add(add(mul(m[0], cof[0][0]), mul(m[1], cof[0][1])), add(mul(m[2], cof[0][2]), mul(m[3], cof[0][3])))
+    return [cof[j][i] for i in range(4) for j in range(4)], det
+
+
+def _onnx_inverse4(a):
+    """Translation of aten.linalg_inv for (B, 4, 4) (torch.export path): adjugate / determinant."""
+    from onnxscript import opset18 as op
+
+    flat = op.Reshape(a, op.Constant(value_ints=[-1, 16]))
+    one = op.Constant(value_ints=[1])
+    m = [op.Slice(flat, op.Constant(value_ints=[k]), op.Constant(value_ints=[k + 1]), one) for k in range(16)]
+    adj, det = _adjugate_det(m, op.Mul, op.Add, op.Sub, op.Neg)
+    return op.Reshape(op.Div(op.Concat(*adj, axis=1), det), op.Shape(a))
+
+
+def _onnx_tan(x):
+    """aten.tan as sin / cos (torch.export path): onnxruntime has no float64 Tan kernel (see :func:`_ts_tan`)."""
+    from onnxscript import opset18 as op
+
+    return op.Div(op.Sin(x), op.Cos(x))
+
+
+def _ts_inverse4(g, a):
+    """The same translation as a TorchScript-exporter symbolic for aten::linalg_inv."""
+
+    def const(v):
+        return g.op("Constant", value_t=torch.tensor(v, dtype=torch.int64))
+
+    flat = g.op("Reshape", a, const([-1, 16]))
+    m = [g.op("Slice", flat, const([k]), const([k + 1]), const([1])) for k in range(16)]
+    adj, det = _adjugate_det(m, lambda x, y: g.op("Mul", x, y), lambda x, y: g.op("Add", x, y),
+                             lambda x, y: g.op("Sub", x, y), lambda x: g.op("Neg", x))
+    return g.op("Reshape", g.op("Div", g.op("Concat", *adj, axis_i=1), det), g.op("Shape", a))
+
+
+def _ts_deg2rad(g, x):
+    """aten::deg2rad (no TorchScript symbolic): x * (pi / 180), the constant in x's dtype as torch multiplies."""
+    k = g.op("Constant", value_t=torch.tensor(math.pi / 180, dtype=torch.float64))
+    return g.op("Mul", x, g.op("CastLike", k, x))
+
+
+def _ts_tan(g, x):
+    """aten::tan as sin / cos: onnxruntime has no float64 Tan kernel, and the cameras' tangents are float64
+    (1-ulp differences from torch's tan, 1e-16 relative: below what the float32 results can see)."""
+    return g.op("Div", g.op("Sin", x), g.op("Cos", x))
+
+
+def _ts_frac(g, x):
+    """aten::frac (no TorchScript symbolic): x - trunc(x), trunc(x) = sign(x) floor(|x|) (both exact)."""
+    return g.op("Sub", x, g.op("Mul", g.op("Sign", x), g.op("Floor", g.op("Abs", x))))
 
 
 # --- the adapter: tensors <-> dataclasses ------------------------------------------------------------------
@@ -129,6 +209,8 @@ def state_from_tensors(method: str, t: dict[str, Tensor], camera: Camera, valid:
                       torch.where(_ok(valid, camera.fov_x), t["fov_x"], camera.fov_x), camera.near, camera.far)
     prev = PrevGeometry(t["depth"], t["normal"], t["hit"], t["jitter"], prev_cam)
     impl = method_module(method)
+    if method == "relax":
+        return impl.State(t["diffuse"], t["specular"], prev)
     base = dict(illumination=t["illumination"], moments=t["moments"], history=t["history"], prev=prev)
     if method == "asvgf":
         return impl.State(**base, luminance=t["luminance"])
@@ -138,22 +220,38 @@ def state_from_tensors(method: str, t: dict[str, Tensor], camera: Camera, valid:
 def variance_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide, params) -> tuple[Tensor, Tensor]:
     """:func:`rtdenoise.denoise.svgf.filter_moments.estimate_variance` without its host-side "any pixel young?"
     shortcut: the spatial estimate always runs and ``where`` keeps the temporal variance where h is old enough."""
-    var = temporal_variance(moments)
-    if params.variance_history <= 0:
-        return illum, var
-    young = h < params.variance_history
-    s_illum, s_var = spatial_estimate(illum, moments, h, guide, params)
-    if params.spatial_filters_color:
-        illum = torch.where(young, s_illum, illum)
-    return illum, torch.where(young, s_var, var)
+    return estimate_variance(illum, moments, h, guide, params, shortcut=False)
+
+
+def tail_state(frame: Frame) -> dict[str, Tensor]:
+    # + 0.0: an output that is an input unchanged would make the exporter name the input after the output
+    return dict(jitter=frame.jitter + 0.0, camera_to_world=frame.camera.to_world + 0.0,
+                fov_x=frame.camera.fov_x + 0.0)
+
+
+def relax_step(frame: Frame, state, valid: Tensor, params) -> tuple[Tensor, dict[str, Tensor]]:
+    """One ReLAX step, branch-free in ``valid``: ``rtdenoise.denoise.relax.step`` with both signal paths, the
+    temporal packs where ``valid`` else the first frame's (``fresh``), and ``finish(..., shortcut=False)``."""
+    s = relax_split(frame, params.max_radiance)
+    diff, spec = prepass_signals(frame, s, params)
+    d_t, s_t = relax_temporal(frame, s, diff, spec, state, params)
+    ok = _ok(valid, d_t)
+    d_pack, s_pack = torch.where(ok, d_t, fresh(diff)), torch.where(ok, s_t, fresh(spec))
+    out, st = relax_finish(frame, s, d_pack, s_pack, params, shortcut=False)
+    new = {"diffuse": st.diffuse, "specular": st.specular, "depth": st.prev.depth, "normal": st.prev.normal,
+           "hit": st.prev.hit}
+    return out, new | tail_state(frame)
 
 
 def filter_step(method: str, frame: Frame, state, valid: Tensor, params) -> tuple[Tensor, dict[str, Tensor]]:
-    """One SVGF / A-SVGF (fixed levels) step, branch-free in ``valid``; returns (output, new state tensors).
+    """One SVGF / A-SVGF / ReLAX step, branch-free in ``valid``; returns (output, new state tensors).
 
     Same passes and order as ``rtdenoise.denoise.<method>.step`` (reproject + temporal, variance, a-trous,
-    modulate); the first-frame result (no temporal work) is selected where ``valid`` is 0.
+    modulate); the first-frame result (no temporal work) is selected where ``valid`` is 0. A-SVGF with
+    ``adaptive_levels`` runs its per-pixel level counts in the dense masked form (equal to the compacted one).
     """
+    if method == "relax":
+        return relax_step(frame, state, valid, params)
     prep = prepare(frame, params.max_radiance, params.albedo_eps, need_position=True,
                    specular_in_albedo=params.specular_in_albedo)
     lam_prev = None
@@ -166,7 +264,11 @@ def filter_step(method: str, frame: Frame, state, valid: Tensor, params) -> tupl
     moments = torch.where(ok, moments_t, sample_moments(prep.illumination))
     h = torch.where(ok, h_t, torch.ones_like(h_t))
     illum, variance = variance_estimate(illum, moments, h, prep.guide, params)
-    filtered, feedback = atrous(illum, variance, prep.guide, params, params.levels, params.feedback_level)
+    if method == "asvgf" and params.adaptive_levels:
+        counts = level_count(illum, variance, prep.guide.hit, params)
+        filtered, feedback = dense_adaptive_atrous(illum, variance, prep.guide, params, counts, params.feedback_level)
+    else:
+        filtered, feedback = atrous(illum, variance, prep.guide, params, params.levels, params.feedback_level)
     out = modulate(filtered, prep, params.albedo_eps).to(prep.dtype)
     store = storer(prep.dtype)
     g = prep.guide
@@ -174,29 +276,33 @@ def filter_step(method: str, frame: Frame, state, valid: Tensor, params) -> tupl
            "depth": store(g.depth), "normal": store(g.normal), "hit": store(g.hit)}
     if method == "asvgf":
         new["luminance"] = store(luminance(prep.color))
-    # + 0.0: an output that is an input unchanged would make the exporter name the input after the output
-    new.update(jitter=frame.jitter + 0.0, camera_to_world=frame.camera.to_world + 0.0,
-               fov_x=frame.camera.fov_x + 0.0)
-    return out, new
+    return out, new | tail_state(frame)
 
 
 # --- the graph ---------------------------------------------------------------------------------------------
 
 def frame_inputs(method: str) -> list[str]:
+    if method == "relax":
+        return list(RELAX_FRAME_INPUTS)
     return list(FRAME_INPUTS) + (["reshade"] if method == "asvgf" else [])
 
 
+def extra_inputs(method: str) -> list[str]:
+    """Per-frame inputs after the camera: ReLAX's frame number (its prepass rotation hash)."""
+    return ["frame_index"] if method == "relax" else []
+
+
+def optional_inputs(method: str) -> list[str]:
+    return list(RELAX_OPTIONAL if method == "relax" else OPTIONAL_INPUTS)
+
+
 def state_names(method: str) -> list[str]:
-    return list(ASVGF_STATE if method == "asvgf" else SVGF_STATE) + list(TAIL_STATE)
+    return list(image_state(method)) + list(TAIL_STATE)
 
 
 def check_exportable(method: str, params) -> None:
     if method not in EXPORTABLE:
-        raise NotImplementedError(f"ONNX export of {method!r} is not implemented (exportable: {', '.join(EXPORTABLE)})"
-                                  "; ReLAX: see docs/ENGINE.md")
-    if method == "asvgf" and params.adaptive_levels:
-        raise ValueError("A-SVGF's per-pixel adaptive levels compact pixels into data-dependent lists, which do "
-                         "not export: use adaptive_levels=False (export_filter sets it)")
+        raise NotImplementedError(f"ONNX export of {method!r} is not implemented (exportable: {', '.join(EXPORTABLE)})")
     if getattr(params, "use_object_id", False):
         raise ValueError("use_object_id is not exported (the graph has no object_id input)")
 
@@ -204,7 +310,7 @@ def check_exportable(method: str, params) -> None:
 class FilterStep(nn.Module):
     """A classical filter as a flat-tensor function (what the ONNX graph is).
 
-    forward(*frame inputs, jitter, camera_to_world, fov_x, [*knobs], *prev_state, prev_valid)
+    forward(*frame inputs, jitter, camera_to_world, fov_x, [frame_index], [*knobs], *prev_state, prev_valid)
     -> (output, *next_state, next_valid). Knobs are inputs unless ``bake``; then they are buffers (constants in the graph).
     """
 
@@ -213,6 +319,7 @@ class FilterStep(nn.Module):
         check_exportable(method, params)
         self.method, self.bake = method, bake
         self.frames = frame_inputs(method)
+        self.extra = extra_inputs(method)
         self.knobs = list(params.knob_names())
         self.settings = {k: getattr(params, k) for k in params.setting_names()}
         self.state = state_names(method)
@@ -221,22 +328,29 @@ class FilterStep(nn.Module):
             self.register_buffer(f"knob_{k}", torch.as_tensor(getattr(params, k)).detach().float().clone())
 
     def input_names(self) -> list[str]:
-        return (self.frames + ["jitter", *CAMERA_INPUTS] + ([] if self.bake else self.knobs)
+        return (self.frames + ["jitter", *CAMERA_INPUTS] + self.extra + ([] if self.bake else self.knobs)
                 + [f"prev_{s}" for s in self.state] + ["prev_valid"])
 
     def output_names(self) -> list[str]:
         return ["output", *[f"next_{s}" for s in self.state], "next_valid"]
 
+    def image_outputs(self) -> list[str]:
+        """Outputs of size (B, C, H, W) (dynamic H and W)."""
+        return ["output", *[f"next_{s}" for s in image_state(self.method)]]
+
     def forward(self, *args: Tensor):
         it = iter(args)
         buffers = {n: next(it) for n in self.frames}
         jitter, to_world, fov = next(it), next(it), next(it)
+        extra = {n: next(it) for n in self.extra}
         knobs = {k: getattr(self, f"knob_{k}") if self.bake else next(it) for k in self.knobs}
         prev = {s: next(it) for s in self.state}
         valid = next(it)
         params = self.impl.Params(**knobs, **self.settings)
         cam = Camera(to_world, fov, torch.zeros_like(fov), torch.zeros_like(fov))
-        frame = Frame(**buffers, jitter=jitter, camera=cam)
+        # ReLAX's prepass hashes Frame.index * 0.61803 in float64: an int64 frame number cast to float64 is exact
+        index = extra["frame_index"].to(torch.float64) if "frame_index" in extra else 0
+        frame = Frame(**buffers, jitter=jitter, camera=cam, index=index)
         state = state_from_tensors(self.method, prev, cam, valid)
         out, new = filter_step(self.method, frame, state, valid, params)
         return (out, *[new[s] for s in self.state], torch.ones_like(valid))
@@ -245,22 +359,22 @@ class FilterStep(nn.Module):
 def example_inputs(step: FilterStep, w: int, h: int, dtype=torch.float32) -> tuple[Tensor, ...]:
     """A plausible frame (a tilted plane) and a zero history of size (w, h), in the graph's input order."""
     g = torch.Generator().manual_seed(0)
-    chans = {"depth": 1, "motion": 2}
-    t = {n: torch.rand(1, chans.get(n, 3), h, w, generator=g) for n in step.frames}
+    t = {n: torch.rand(1, FRAME_CHANNELS.get(n, 3), h, w, generator=g) for n in step.frames}
     t["depth"] = t["depth"] + 1.0
     t["normal"] = torch.nn.functional.normalize(t["normal"] + 0.5, dim=1)
     t = {n: v.to(dtype) for n, v in t.items()}
     to_world = torch.eye(4, dtype=torch.float64)[None]
     fov = torch.tensor([50.0], dtype=torch.float64)
+    extra = [torch.zeros(1, dtype=torch.int64) for _ in step.extra]
     knobs = [torch.as_tensor(getattr(step, f"knob_{k}")).clone() for k in ([] if step.bake else step.knobs)]
     prev = [zeros_state(step.method, s, 1, w, h, dtype) for s in step.state]
-    return (*[t[n] for n in step.frames], torch.zeros(1, 2, dtype=dtype), to_world, fov, *knobs, *prev,
+    return (*[t[n] for n in step.frames], torch.zeros(1, 2, dtype=dtype), to_world, fov, *extra, *knobs, *prev,
             torch.zeros(1, 1, 1, 1, dtype=dtype))
 
 
 def zeros_state(method: str, name: str, b: int, w: int, h: int, dtype=torch.float32) -> Tensor:
     """The reset value of state tensor ``name`` (what an engine feeds with prev_valid = 0)."""
-    img = ASVGF_STATE if method == "asvgf" else SVGF_STATE
+    img = image_state(method)
     if name in img:
         return torch.zeros(b, img[name][0], h, w, dtype=dtype)
     if name == "jitter":
@@ -272,7 +386,7 @@ def zeros_state(method: str, name: str, b: int, w: int, h: int, dtype=torch.floa
 
 def state_layout(method: str, dtype: str) -> dict[str, dict]:
     """Per state input: shape with symbolic B/H/W, dtype, meaning (metadata ``state_layout``)."""
-    img = ASVGF_STATE if method == "asvgf" else SVGF_STATE
+    img = image_state(method)
     out = {f"prev_{k}": {"shape": ["B", c, "H", "W"], "dtype": dtype, "meaning": m} for k, (c, m) in img.items()}
     out["prev_jitter"] = {"shape": ["B", 2], "dtype": dtype, "meaning": TAIL_STATE["jitter"][1]}
     out["prev_camera_to_world"] = {"shape": ["B", 4, 4], "dtype": "float64", "meaning": TAIL_STATE["camera_to_world"][1]}
@@ -283,17 +397,13 @@ def state_layout(method: str, dtype: str) -> dict[str, dict]:
 
 
 def resolve_params(method: str, params=None):
-    """Params object from None (defaults), a YAML path or an object; A-SVGF gets adaptive_levels=False."""
+    """Params object from None (defaults), a YAML path or an object (as given: A-SVGF keeps adaptive_levels)."""
     impl = method_module(method)
     if params is None:
-        p = impl.Params()
-    elif isinstance(params, (str, Path)):
-        p = impl.Params.load_yaml(params)
-    else:
-        p = params
-    if method == "asvgf" and p.adaptive_levels:
-        p = p.replace(adaptive_levels=False)
-    return p
+        return impl.Params()
+    if isinstance(params, (str, Path)):
+        return impl.Params.load_yaml(params)
+    return params
 
 
 def _basic_optimise(path: Path) -> None:
@@ -310,33 +420,99 @@ def _basic_optimise(path: Path) -> None:
     tmp.replace(path)
 
 
+def _dynamic_image_inputs(step: FilterStep, ex: tuple[Tensor, ...]) -> list[str]:
+    return [n for n, a in zip(step.input_names(), ex) if a.dim() == 4 and n != "prev_valid"]
+
+
+def _trace_export(step: FilterStep, ex: tuple[Tensor, ...], out: Path, opset: int) -> None:
+    """torch.onnx.export through TorchScript tracing, H and W dynamic; fails on a TracerWarning not in TRACE_OK
+    (a Python value taken from a tensor would be a constant of the example input in the graph). The symbolics for
+    linalg_inv, deg2rad, frac and tan are registered process-wide (the TorchScript exporter has no per-call table)."""
+    torch.onnx.register_custom_op_symbolic("aten::linalg_inv", _ts_inverse4, opset)
+    torch.onnx.register_custom_op_symbolic("aten::deg2rad", _ts_deg2rad, opset)
+    torch.onnx.register_custom_op_symbolic("aten::frac", _ts_frac, opset)
+    torch.onnx.register_custom_op_symbolic("aten::tan", _ts_tan, opset)
+    hw = {2: "h", 3: "w"}
+    dyn = {n: hw for n in _dynamic_image_inputs(step, ex)} | {n: hw for n in step.image_outputs()}
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        torch.onnx.export(step, ex, str(out), dynamo=False, opset_version=opset, input_names=step.input_names(),
+                          output_names=step.output_names(), dynamic_axes=dyn)
+    bad = []
+    for w in caught:
+        if issubclass(w.category, torch.jit.TracerWarning):
+            line = linecache.getline(w.filename, w.lineno).strip()
+            if line not in TRACE_OK:
+                bad.append(f"{w.filename}:{w.lineno}: {line}  ({str(w.message).split('.')[0]})")
+    if bad:
+        out.unlink(missing_ok=True)
+        raise RuntimeError("the traced ONNX graph would hold constants of the example input:\n  " + "\n  ".join(bad)
+                           + "\nmake the code branch-free (torch.where) or add the line to TRACE_OK if it holds "
+                             "for every input size")
+
+
+def _dynamo_export(step: FilterStep, ex: tuple[Tensor, ...], out: Path, opset: int) -> None:
+    """torch.onnx.export through torch.export (2-3 min a graph here, against ~10-25 s traced)."""
+    hh, ww = torch.export.Dim("h", min=4, max=8192), torch.export.Dim("w", min=4, max=8192)
+    img = set(_dynamic_image_inputs(step, ex))
+    dyn = tuple({2: hh, 3: ww} if n in img else None for n in step.input_names())
+    torch.onnx.export(step, ex, str(out), dynamo=True, opset_version=opset, dynamic_shapes=(dyn,),
+                      input_names=step.input_names(), output_names=step.output_names(), external_data=False,
+                      optimize=False,  # onnxscript's rewriter takes >10 min on these graphs; ORT's basic pass below
+                      custom_translation_table={torch.ops.aten.linalg_inv.default: _onnx_inverse4,
+                                                torch.ops.aten.tan.default: _onnx_tan})
+
+
+def _restore_inputs(path: Path, step: FilterStep, ex: tuple[Tensor, ...]) -> None:
+    """Declare every documented input, in order: tracing drops inputs the graph does not read (SVGF never reads
+    ``prev_fov_x``: its reprojection uses only the previous camera's depth). An engine feeds them all."""
+    import onnx
+    import onnx.helper
+
+    m = onnx.load(str(path))
+    have = {i.name: i for i in m.graph.input}
+    names = step.input_names()
+    if list(have) == names:
+        return
+    img = set(_dynamic_image_inputs(step, ex))
+    ins = []
+    for n, a in zip(names, ex):
+        if n in have:
+            ins.append(have[n])
+            continue
+        shape = [*a.shape[:2], "h", "w"] if n in img else list(a.shape)
+        elem = onnx.helper.np_dtype_to_tensor_dtype(a.numpy().dtype)
+        ins.append(onnx.helper.make_tensor_value_info(n, elem, shape))
+    del m.graph.input[:]
+    m.graph.input.extend(ins)
+    onnx.save(m, str(path))
+
+
 def export_filter(method: str, out: str | Path, params=None, bake: bool = False, opset: int = 18,
-                  fp16: bool = False) -> Path:
-    """Export one frame step of ``method`` (svgf, asvgf) to ``out``; returns the path.
+                  fp16: bool = False, dynamo: bool = False) -> Path:
+    """Export one frame step of ``method`` (svgf, asvgf, relax) to ``out``; returns the path.
 
     ``params``: None (shipped defaults), a params YAML or a Params object. ``bake``: knobs become constants.
     ``fp16``: frame buffers, history and output in float16 (compute stays float32 inside, as the torch step does;
-    knobs float32, cameras float64).
+    knobs float32, cameras float64). ``dynamo``: torch.export instead of TorchScript tracing (SVGF and A-SVGF: the
+    same graph, ~10x slower to export).
     """
     import onnx
 
+    if dynamo and method == "relax":
+        # measured: the torch.export graph of ReLAX differs from the torch step by up to 4e2 (history) at 24x20
+        # (0.9 at its own export size with unscaled radii); not investigated further, the trace is exact
+        raise NotImplementedError("ReLAX exports through the TorchScript trace only (dynamo=False): torch.onnx's "
+                                  "torch.export path gives a wrong graph for it")
     p = resolve_params(method, params)
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     step = FilterStep(method, p, bake=bake).eval()
     dtype = torch.float16 if fp16 else torch.float32
     ex = example_inputs(step, 16, 12, dtype)
-    hh, ww = torch.export.Dim("h", min=4, max=8192), torch.export.Dim("w", min=4, max=8192)
-    img = {2: hh, 3: ww}
-    n_img = len(step.frames)
-    n_knob = 0 if bake else len(step.knobs)
-    n_img_state = len(state_names(method)) - len(TAIL_STATE)
-    dyn = tuple([img] * n_img + [None] * (3 + n_knob) + [img] * n_img_state + [None] * (len(TAIL_STATE) + 1))
     with torch.no_grad():
-        torch.onnx.export(step, ex, str(out), dynamo=True, opset_version=opset, dynamic_shapes=(dyn,),
-                          input_names=step.input_names(), output_names=step.output_names(), external_data=False,
-                          optimize=False,  # onnxscript's rewriter takes >10 min on these ~10k-node graphs; ORT optimises at load
-                          custom_translation_table={torch.ops.aten.linalg_inv.default: _onnx_inverse4})
+        (_dynamo_export if dynamo else _trace_export)(step, ex, out, opset)
+    _restore_inputs(out, step, ex)
     _basic_optimise(out)
     m = onnx.load(str(out))
     dname = "float16" if fp16 else "float32"
@@ -345,6 +521,7 @@ def export_filter(method: str, out: str | Path, params=None, bake: bool = False,
         if f.name in step.knobs:
             knob_meta[f.name] = {"default": float(getattr(p, f.name)), "range": list(f.metadata["range"]),
                                  "doc": f.metadata["doc"]}
+    relax = method == "relax"
     meta = {
         "format": EXPORT_FORMAT,
         "format_version": str(EXPORT_VERSION),
@@ -353,8 +530,8 @@ def export_filter(method: str, out: str | Path, params=None, bake: bool = False,
         "rtdenoise_version": rtdenoise.__version__,
         "scale": "1",
         "inputs": json.dumps(step.input_names()),
-        "frame_inputs": json.dumps(step.frames + list(CAMERA_INPUTS)),
-        "optional_inputs": json.dumps(list(OPTIONAL_INPUTS)),
+        "frame_inputs": json.dumps(step.frames + list(CAMERA_INPUTS) + step.extra),
+        "optional_inputs": json.dumps(optional_inputs(method)),
         "params_as_inputs": "false" if bake else "true",
         "knobs": json.dumps(knob_meta),
         "settings": json.dumps({k: v for k, v in p.to_dict().items() if k not in step.knobs}),
@@ -362,14 +539,24 @@ def export_filter(method: str, out: str | Path, params=None, bake: bool = False,
                  + ("; knobs too (--bake-params)" if bake else ""),
         "state": json.dumps({f"prev_{s}": f"next_{s}" for s in step.state} | {"prev_valid": "next_valid"}),
         "state_layout": json.dumps(state_layout(method, dname)),
-        "normalisation": "linear HDR radiance in and out; demodulated by max(albedo + specular_albedo, 1e-3) inside",
+        "normalisation": ("linear HDR radiance in and out; diffuse and specular demodulated by NRD's factors "
+                          "lerp(0.02, 1, (1 - specular_albedo) albedo) and lerp(0.02, 1, specular_albedo "
+                          "lerp(0.1, 1, roughness)) inside" if relax else
+                          "linear HDR radiance in and out; demodulated by max(albedo + specular_albedo, 1e-3) inside"),
         "exposure": "none: feed scene-referred radiance (sanitised: NaN -> 0, clamped to [0, max_radiance])",
         "size_multiple": "1",
         "output_size": "input size (the filters do not upscale; see docs/ENGINE.md)",
         "dtype": dname,
+        "exporter": "torch.export (dynamo)" if dynamo else "TorchScript trace",
     }
+    if relax:
+        meta["frame_index"] = FRAME_INDEX_DOC
     if method == "asvgf":
-        meta["exported_as"] = "adaptive_levels=false (per-pixel level counts have data-dependent shapes)"
+        meta["exported_as"] = (
+            "adaptive_levels=true: per-pixel level counts in the dense masked form (every a-trous level computed "
+            "for all pixels; a pixel keeps level i's result where its count > i and is no tap of level i otherwise; "
+            "equal to the torch step's compacted levels)" if p.adaptive_levels else
+            "adaptive_levels=false: every surface pixel gets `levels` a-trous levels")
     del m.metadata_props[:]
     for k, v in meta.items():
         m.metadata_props.add(key=k, value=v)

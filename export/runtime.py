@@ -26,9 +26,10 @@ class OnnxStep:
     """One exported frame step: ``step(frame_arrays, jitter, out_size)`` -> output (B, 3, Ho, Wo), carrying state.
 
     Networks (metadata ``kind: network``) output at ``out_size``. Classical filters (``kind: filter``) output at
-    the input size; their ``frame_arrays`` also hold ``camera_to_world`` (B, 4, 4) and ``fov_x`` (B,), missing
-    optional buffers (emission, specular_albedo, ...) are fed as zeros, and :meth:`set_params` changes the knobs
-    between frames when they were exported as inputs.
+    the input size; their ``frame_arrays`` also hold ``camera_to_world`` (B, 4, 4) and ``fov_x`` (B,) (ReLAX also
+    ``frame_index`` (B,) int64; without it the number of steps taken so far is fed), missing optional buffers
+    (metadata ``optional_inputs``: emission, motion, ...) are fed as zeros, and :meth:`set_params` changes the
+    knobs between frames when they were exported as inputs.
     """
 
     def __init__(self, path: str | Path, threads: int = 0):
@@ -48,6 +49,8 @@ class OnnxStep:
         self.hidden = int(self.meta.get("hidden_channels", "0"))
         self.kind = self.meta.get("kind", "network")
         self.input_dtypes = {i.name: _NP[i.type] for i in self.session.get_inputs()}
+        self.input_channels = {i.name: i.shape[1] for i in self.session.get_inputs() if len(i.shape) == 4}
+        self.steps = 0  # frames stepped (ReLAX's frame_index when the caller gives none)
         self.output_names = [o.name for o in self.session.get_outputs()]
         self.state: dict[str, np.ndarray] | None = None
         # classical filters: knobs fed as inputs (when exported as inputs), zero-filled optional buffers
@@ -101,14 +104,17 @@ class OnnxStep:
         with np.errstate(over="ignore"):  # 1e6 in a float16 graph becomes inf; the graph sanitises it
             for n in self.frame_inputs:
                 x = frame.get(n)
-                if x is None:
+                if x is None and n == "frame_index":
+                    x = np.full((b,), self.steps)
+                elif x is None:
                     if n not in self.optional:
                         raise KeyError(f"{self.path}: input {n!r} is required (optional: {sorted(self.optional)})")
-                    x = np.zeros((b, 2 if n == "motion" else 3, h, w))
+                    x = np.zeros((b, self.input_channels[n], h, w))
                 feed[n] = np.ascontiguousarray(x, dtype=self.input_dtypes[n])
             feed["jitter"] = np.ascontiguousarray(jitter, dtype=self.input_dtypes["jitter"])
         feed.update({k: np.asarray(v, np.float32) for k, v in self.params.items()})
         feed.update(self.state)
         outs = dict(zip(self.output_names, self.session.run(None, feed)))
         self.state = {i: outs[o] for i, o in self.state_map.items()}
+        self.steps += 1
         return outs["output"]

@@ -43,6 +43,9 @@ class MethodSpec(_Strict):
     overrides: dict = Field(default_factory=dict, description="classical: parameter values replacing the defaults")
     model: Path | None = Field(None, description="neural/onnx: model file; neural without it: the committed default")
     scales: list[float] | None = Field(None, description="run only on sequences of these scales (default: all)")
+    full_pipeline: bool = Field(False, description="classical: ignore the sequence's contents flags and run every "
+                                "path (specular, emission); paired with the same method run normally in the "
+                                "'scene needs' table")
 
 
 class RenderSpec(_Strict):
@@ -92,7 +95,7 @@ def macs_of(spec: MethodSpec, seq: Sequence) -> float | None:
 def run_one(spec: MethodSpec, seq: Sequence, repeats: int, with_flip: bool, flip_every: int = 1) -> tuple[dict, list[torch.Tensor]]:
     times, outputs, desc = [], [], {}
     for r in range(repeats):
-        frames, desc = run_method(spec.method, seq, spec.params, spec.model, spec.overrides)
+        frames, desc = run_method(spec.method, seq, spec.params, spec.model, spec.overrides, spec.full_pipeline)
         for i, out, ms in frames:
             times.append(ms)
             if r == 0:
@@ -201,8 +204,45 @@ def pareto_plot(path: Path, rows: list[dict]) -> None:
     plt.close(fig)
 
 
+def _pair_key(spec: MethodSpec) -> str:
+    """Same method, params and overrides: a full-pipeline row and its normal twin share it."""
+    return json.dumps([spec.method, str(spec.params), spec.overrides, str(spec.model)], sort_keys=True)
+
+
+def _contents_label(seq: Sequence) -> str:
+    c = seq.meta.contents
+    return ", ".join(f"{k} {'yes' if getattr(c, k) else 'no'}" for k in ("specular", "emission") if hasattr(c, k))
+
+
+def scene_needs_rows(rows: list[dict]) -> list[dict]:
+    """Each full-pipeline row next to its twin on the same sequence: ms/frame both ways and the saving."""
+    out = []
+    for r in rows:
+        if not r.get("full_pipeline"):
+            continue
+        twin = next((t for t in rows if t["sequence"] == r["sequence"] and not t.get("full_pipeline")
+                     and t.get("pair_key") == r.get("pair_key")), None)
+        if twin is None:
+            continue
+        out.append({"sequence": r["sequence"], "method": twin["method"], "contents": r.get("contents", ""),
+                    "ms_needed": twin["ms_per_frame"], "ms_full": r["ms_per_frame"],
+                    "saving": 1 - twin["ms_per_frame"] / r["ms_per_frame"] if r["ms_per_frame"] > 0 else 0.0,
+                    "psnr_needed": twin["psnr"], "psnr_full": r["psnr"]})
+    return out
+
+
 def tables_md(rows: list[dict]) -> str:
     out = []
+    needs = scene_needs_rows(rows)
+    if needs:
+        out.append("\n### what modelling only the scene's needs saves\n")
+        out.append("Each method run normally (reads and runs only what the sequence's `contents` need) and with "
+                   "`full_pipeline` (every path, as if the scene had specular surfaces and emission), same run.\n")
+        out.append("| sequence | method | contents | ms/frame needed | ms/frame full | saving | PSNR needed | PSNR full |")
+        out.append("|---|---|---|---|---|---|---|---|")
+        for n in needs:
+            out.append(f"| {n['sequence']} | {n['method']} | {n['contents']} | {n['ms_needed']:.1f} | "
+                       f"{n['ms_full']:.1f} | {100 * n['saving']:.0f}% | {n['psnr_needed']:.2f} | {n['psnr_full']:.2f} |")
     for scale in sorted({r["scale"] for r in rows}):
         rs = [r for r in rows if r["scale"] == scale]
         methods = list(dict.fromkeys(r["method"] for r in rs))
@@ -265,7 +305,8 @@ def bench(cfg: BenchConfig, out: Path) -> dict:
             outs[spec.name] = o
             rows.append({"sequence": p.name, "family": fam, "scale": seq.meta.scale, "method": spec.name,
                          **res["mean"], "ms_per_frame": res["ms_per_frame_median"], "peak_mib": res["peak_mib"],
-                         "macs_per_px": res["macs_per_px"]})
+                         "macs_per_px": res["macs_per_px"], "full_pipeline": spec.full_pipeline,
+                         "pair_key": _pair_key(spec), "contents": _contents_label(seq)})
             print(f"{p.name:<24s} {spec.name:<18s} psnr {res['mean']['psnr']:6.2f}  temporal {res['mean']['temporal']:.4f}  "
                   f"{res['ms_per_frame_median']:8.1f} ms/frame", flush=True)
         save_crops(out / "crops" / f"{p.name}.png", seq, outs, cfg.crop_frame)
@@ -276,7 +317,7 @@ def bench(cfg: BenchConfig, out: Path) -> dict:
     doc = {"machine": {"platform": platform.platform(), "processor": platform.processor(), "torch": torch.__version__,
                        "threads": cfg.threads, "cuda": torch.cuda.is_available()},
            "date": time.strftime("%Y-%m-%d %H:%M:%S"), "wall_s": time.perf_counter() - t0,
-           "config": cfg.model_dump(mode="json"), "sequences": results}
+           "config": cfg.model_dump(mode="json"), "sequences": results, "scene_needs": scene_needs_rows(rows)}
     write_json_atomic(out / "results.json", doc)
     keys = ["sequence", "family", "scale", "method", "psnr", "ssim", "relmse", "flip", "temporal", "ms_per_frame",
             "peak_mib", "macs_per_px"]

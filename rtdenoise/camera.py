@@ -37,7 +37,8 @@ def halton_jitter(frame: int, period: int = 0) -> tuple[float, float]:
 
 def focal_scale(fov_x_deg: Tensor | float) -> Tensor:
     """1 / (2 tan(fov_x / 2)): maps x/z in camera space to a fraction of the image width."""
-    fov = torch.as_tensor(fov_x_deg, dtype=torch.float64)
+    # a tensor is cast, not wrapped: torch.as_tensor would be a constant in a traced (ONNX) graph
+    fov = fov_x_deg.to(torch.float64) if isinstance(fov_x_deg, Tensor) else torch.tensor(fov_x_deg, dtype=torch.float64)
     return 1.0 / (2.0 * torch.tan(torch.deg2rad(fov) / 2.0))
 
 

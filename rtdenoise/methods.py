@@ -57,10 +57,13 @@ def _bicubic(x: torch.Tensor, size: tuple[int, int]) -> torch.Tensor:
 
 
 def run_method(method: str, seq: Sequence, params: str | Path | None = None, model: str | Path | None = None,
-               overrides: dict | None = None) -> tuple[Iterator[tuple[int, torch.Tensor, float]], dict]:
+               overrides: dict | None = None, full_pipeline: bool = False
+               ) -> tuple[Iterator[tuple[int, torch.Tensor, float]], dict]:
     """Start ``method`` on ``seq``; returns (iterator of (index, output, ms), description for run.json).
 
     ``overrides``: classical parameter values replacing those of ``params`` (e.g. {"adaptive_levels": False}).
+    ``full_pipeline``: classical methods ignore the sequence's ``contents`` and run every path (specular,
+    emission) as if the scene had it: the cost that modelling only what the scene needs avoids.
     """
     size = tuple(seq.meta.output_size)
     if method == "noisy":
@@ -75,8 +78,9 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
         if overrides:
             p = type(p).from_dict({**p.to_dict(), **overrides}, where=f"{method} overrides")
         den = Denoiser(method, p)
-        return den.run_sequence(seq), {"params": p.to_dict(), "params_file": str(params) if params else None,
-                                       "channels_read": den.channels(seq)}
+        return den.run_sequence(seq, full_pipeline=full_pipeline), {
+            "params": p.to_dict(), "params_file": str(params) if params else None,
+            "channels_read": den.channels(seq, full_pipeline), "full_pipeline": full_pipeline}
     if method == "onnx":
         import numpy as np
 
@@ -94,6 +98,7 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
                 arrays = {n: getattr(f, n).numpy() for n in names}
                 arrays["camera_to_world"] = f.camera.to_world.numpy()
                 arrays["fov_x"] = f.camera.fov_x.numpy()
+                arrays["frame_index"] = np.array([f.index], np.int64)  # ReLAX's prepass rotation (others ignore it)
                 y = torch.from_numpy(np.asarray(sess.step(arrays, f.jitter.numpy(), size), dtype=np.float32))
                 return to_output_size(y, size, f.jitter)  # the filter graphs output at input size
 

@@ -34,3 +34,24 @@ def test_tiny_bench_holds_every_method_with_finite_numbers(tmp_path, conformance
     assert len(rows) == len(cfg.methods)
     assert (tmp_path / "pareto.png").stat().st_size > 10_000 and (tmp_path / "tables.md").exists()
     assert doc["machine"]["threads"] == cfg.threads
+    assert {n["method"] for n in doc["scene_needs"]} == {"svgf", "relax"}  # the room needs every path: no saving
+
+
+def test_bench_pairs_each_method_with_its_full_pipeline_on_a_diffuse_scene(tmp_path, render_sequence):
+    """A real diffuse-only render: ReLAX run normally reads no specular inputs (its specular path is skipped),
+    its full-pipeline twin reads and runs them; both land in the scene-needs table with their timings."""
+    seq = render_sequence("diffuse_box", frames=3, output_size=(32, 32))
+    assert json.loads((seq / "sequence.json").read_text())["contents"]["specular"] is False
+    cfg = load_bench_config(ROOT / "configs/bench/smoke.yaml", [
+        f"sequences=[{seq}]", "renders=[]", "memory=false", "flip=false", "frame_pngs=false", "live_levels=[]"])
+    cfg.methods = [m for m in cfg.methods if m.method in ("svgf", "relax")]
+    doc = bench(cfg, tmp_path)
+    got = doc["sequences"][seq.name]["methods"]
+    needs = {n["method"]: n for n in doc["scene_needs"]}
+    assert set(needs) == {"svgf", "relax"}
+    assert all(n["ms_needed"] > 0 and n["ms_full"] > 0 and math.isfinite(n["saving"]) for n in needs.values())
+    assert not {"specular", "specular_hitdist"} & set(got["relax"]["desc"]["channels_read"])
+    assert {"specular", "specular_hitdist"} <= set(got["relax-full"]["desc"]["channels_read"])
+    # the skipped path carried nothing: the specular signal of a diffuse scene is zero
+    assert abs(needs["relax"]["psnr_needed"] - needs["relax"]["psnr_full"]) < 0.05
+    assert "what modelling only the scene's needs saves" in (tmp_path / "tables.md").read_text()

@@ -105,10 +105,14 @@ def test_gradients_reach_every_knob(method, room):
     refs = [seq.reference(i).color[..., 26:42, 20:36] for i in range(3)]
     # knob values where each one is active on a 3-frame crop: alpha_min above 1/h (it is max(alpha_min, 1/h)),
     # soft tests wide enough that the tolerances are not saturated, a tolerance off the clamp's kink at 0,
-    # a fast history shorter than the slow one (else the clamp box always holds the slow history)
+    # a fast history shorter than the slow one (else the clamp box always holds the slow history), and for
+    # ReLAX's roughness weight, which acts only between taps of different roughness that the plane and lobe
+    # weights let mix, a wider lobe and plane tolerance (at the defaults its gradient was 4e-25 by the luck of
+    # the prepass taps' rotation, then exactly 0 under another rotation hash)
     settings = {"svgf": {"temperature": 8.0}, "asvgf": {"temperature": 8.0, "adaptive_levels": False},
                 "relax": {"temperature": 8.0, "fast_history_frames": 1}, "bilateral": {}}[method]
-    knobs = {"svgf": {"alpha_color": 0.6, "alpha_moments": 0.6}, "relax": {},
+    knobs = {"svgf": {"alpha_color": 0.6, "alpha_moments": 0.6},
+             "relax": {"lobe_angle_fraction": 0.9, "depth_threshold": 0.03},
              "asvgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "gradient_tolerance": 0.01},
              "bilateral": {"sigma_albedo": 0.5}}[method]
     params = method_module(method).Params(**settings)

@@ -110,7 +110,8 @@ def test_exact_reference_input_is_left_nearly_unchanged(method, sequences):
     The first frames are blurred by design (one frame cannot tell signal from noise: SVGF's 7x7 spatial variance,
     ReLAX's history fix), and the steady state must forget them. Not tested at steady state: the cross-bilateral
     filter (spatial only, it blurs lighting at its kernel size: 31.6 dB) and ReLAX's pre-pass, which NRD applies
-    with no luminance weight (26 dB with it); ReLAX runs here with ``prepass_radius_* = 0``.
+    with no luminance weight (36 dB with it at the default, height-scaled radii; 26 dB unscaled); ReLAX
+    runs here with ``prepass_radius_* = 0``.
     """
     seq = sequences["room_x1"]
     d, frames = frames_of(seq, method)

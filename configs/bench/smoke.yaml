@@ -6,9 +6,11 @@ methods:
   - {name: noisy, method: noisy}
   - {name: bilateral, method: bilateral}
   - {name: svgf, method: svgf}
+  - {name: svgf-full, method: svgf, full_pipeline: true}
   - {name: asvgf, method: asvgf}
   - {name: asvgf-fixed5, method: asvgf, overrides: {adaptive_levels: false}}
   - {name: relax, method: relax}
+  - {name: relax-full, method: relax, full_pipeline: true}   # every path: what 'only what the scene needs' saves
   - {name: neural, method: neural}
   - {name: oidn-fast, method: oidn-fast}
   - {name: oidn-balanced, method: oidn-balanced}

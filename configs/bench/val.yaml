@@ -11,15 +11,19 @@ methods:
   - {name: noisy, method: noisy}
   - {name: bilateral, method: bilateral}
   - {name: svgf, method: svgf}
+  - {name: svgf-full, method: svgf, full_pipeline: true}
   - {name: svgf-tuned, method: svgf, params: configs/tuned/svgf.yaml}
   - {name: asvgf, method: asvgf}
   - {name: asvgf-fixed5, method: asvgf, overrides: {adaptive_levels: false}}
   - {name: asvgf-tuned, method: asvgf, params: configs/tuned/asvgf.yaml}
   - {name: relax, method: relax}
+  - {name: relax-full, method: relax, full_pipeline: true}   # every path: what 'only what the scene needs' saves
   - {name: relax-tuned, method: relax, params: configs/tuned/relax.yaml}
   - {name: neural-tiny, method: neural}
   - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x1.onnx, scales: [1.0]}
   - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x2.onnx, scales: [2.0]}
+  - {name: neural-small, method: neural, model: models/checkpoints/small_x1.pt, scales: [1.0]}
+  - {name: neural-small-onnx, method: onnx, model: models/checkpoints/small_x1.onnx, scales: [1.0]}
   - {name: oidn-fast, method: oidn-fast}
   - {name: oidn-balanced, method: oidn-balanced}
   - {name: oidn-high, method: oidn-high}

@@ -1,15 +1,16 @@
 method: svgf
 params:
   alpha_color: 0.05
-  alpha_moments: 0.9449246
-  sigma_l: 2.618391
-  sigma_z: 1.210815
-  sigma_n: 18.33575
+  alpha_moments: 0.5609379
+  sigma_l: 3.364552
+  sigma_z: 2.915156
+  sigma_n: 16.14241
   depth_tolerance: 10.0
   normal_tolerance: 16.0
   symmetric_luminance_weight: true
   levels: 4
-  feedback_level: 1
+  feedback_level: -1
+  variance_of_mean: true
   max_history: 32
   variance_history: 4
   spatial_filters_color: false
@@ -43,247 +44,309 @@ tuning:
     sigma_n:
     - 1.0
     - 512.0
-  validation: {}
+  validation:
+    default:
+      diffuse_box_x1:
+        psnr: 27.153949975967407
+        ssim: 0.8855384141206741
+        relmse: 0.023389485315419734
+        temporal: 0.017435740493237973
+      glossy_gallery_x1:
+        psnr: 22.66258156299591
+        ssim: 0.8243013098835945
+        relmse: 0.2040518606081605
+        temporal: 0.04322711403171221
+      mirror_glass_x1:
+        psnr: 24.640189051628113
+        ssim: 0.6481274850666523
+        relmse: 0.11093857930973172
+        temporal: 0.033701224252581596
+      small_lights_x1:
+        psnr: 27.856577515602112
+        ssim: 0.7936194203794003
+        relmse: 0.032210039207711816
+        temporal: 0.020371672014395395
+      disocclusion_x1:
+        psnr: 18.235994577407837
+        ssim: 0.5241543967276812
+        relmse: 0.21868428122252226
+        temporal: 0.09902227073907852
+      light_switch_x1:
+        psnr: 22.29611647129059
+        ssim: 0.7415344230830669
+        relmse: 0.3964925443287939
+        temporal: 0.029456147303183872
+    tuned:
+      diffuse_box_x1:
+        psnr: 27.1737961769104
+        ssim: 0.8864122964441776
+        relmse: 0.023265407187864184
+        temporal: 0.017523199568192163
+      glossy_gallery_x1:
+        psnr: 22.507177114486694
+        ssim: 0.8218137435615063
+        relmse: 0.21318659745156765
+        temporal: 0.04230843409895897
+      mirror_glass_x1:
+        psnr: 24.891648054122925
+        ssim: 0.65774205327034
+        relmse: 0.08747533336281776
+        temporal: 0.03332019671797752
+      small_lights_x1:
+        psnr: 27.956775903701782
+        ssim: 0.7965708188712597
+        relmse: 0.029802055680193007
+        temporal: 0.01989756089945634
+      disocclusion_x1:
+        psnr: 18.235065698623657
+        ssim: 0.5242651049047709
+        relmse: 0.2184700146317482
+        temporal: 0.09898447841405869
+      light_switch_x1:
+        psnr: 22.189760446548462
+        ssim: 0.7392417937517166
+        relmse: 0.3783207827946171
+        temporal: 0.02916464259227117
   history:
   - step: 1
-    loss: 0.03578219562768936
+    loss: 0.03136584535241127
     skipped: false
   - step: 2
-    loss: 0.031766265630722046
+    loss: 0.02654440701007843
     skipped: false
   - step: 3
-    loss: 0.07466644048690796
+    loss: 0.07231283187866211
     skipped: false
   - step: 4
-    loss: 0.031176066026091576
+    loss: 0.026486823335289955
     skipped: false
   - step: 5
-    loss: 0.042507439851760864
+    loss: 0.038358528167009354
     skipped: false
   - step: 6
-    loss: 0.029275236651301384
+    loss: 0.024392539635300636
     skipped: false
   - step: 7
-    loss: 0.0422520712018013
+    loss: 0.03809988126158714
     skipped: false
   - step: 8
-    loss: 0.0473654605448246
+    loss: 0.04510151967406273
     skipped: false
   - step: 9
-    loss: 0.02993929013609886
+    loss: 0.02745984122157097
     skipped: false
   - step: 10
-    loss: 0.03470783308148384
+    loss: 0.030365915969014168
     skipped: false
   - step: 11
-    loss: 0.03033383935689926
+    loss: 0.028021542355418205
     skipped: false
   - step: 12
-    loss: 0.036289677023887634
+    loss: 0.03380164876580238
     skipped: false
   - step: 13
-    loss: 0.08794906735420227
+    loss: 0.08684519678354263
     skipped: false
   - step: 14
-    loss: 0.027950724586844444
+    loss: 0.024468861520290375
     skipped: false
   - step: 15
-    loss: 0.03575443476438522
+    loss: 0.03246992453932762
     skipped: false
   - step: 16
-    loss: 0.027684131637215614
+    loss: 0.02444552443921566
     skipped: false
   - step: 17
-    loss: 0.041733261197805405
+    loss: 0.03961899131536484
     skipped: false
   - step: 18
-    loss: 0.032019760459661484
+    loss: 0.02968209981918335
     skipped: false
   - step: 19
-    loss: 0.028907176107168198
+    loss: 0.027453051880002022
     skipped: false
   - step: 20
-    loss: 0.029700404033064842
+    loss: 0.02745550498366356
     skipped: false
   - step: 21
-    loss: 0.0334419310092926
+    loss: 0.03184445947408676
     skipped: false
   - step: 22
-    loss: 0.047495096921920776
+    loss: 0.04512041062116623
     skipped: false
   - step: 23
-    loss: 0.06463588774204254
+    loss: 0.06217483803629875
     skipped: false
   - step: 24
-    loss: 0.028722988441586494
+    loss: 0.02682431787252426
     skipped: false
   - step: 25
-    loss: 0.05096840113401413
+    loss: 0.04815543070435524
     skipped: false
   - step: 26
-    loss: 0.035220541059970856
+    loss: 0.033415332436561584
     skipped: false
   - step: 27
-    loss: 0.03341661021113396
+    loss: 0.030921053141355515
     skipped: false
   - step: 28
-    loss: 0.04028726741671562
+    loss: 0.03771352767944336
     skipped: false
   - step: 29
-    loss: 0.04020325094461441
+    loss: 0.03769213333725929
     skipped: false
   - step: 30
-    loss: 0.04651717096567154
+    loss: 0.04456836357712746
     skipped: false
   - step: 31
-    loss: 0.025906795635819435
+    loss: 0.02408123016357422
     skipped: false
   - step: 32
-    loss: 0.048890043050050735
+    loss: 0.04731867089867592
     skipped: false
   - step: 33
-    loss: 0.03957932069897652
+    loss: 0.037664756178855896
     skipped: false
   - step: 34
-    loss: 0.031879086047410965
+    loss: 0.030845049768686295
     skipped: false
   - step: 35
-    loss: 0.03369288891553879
+    loss: 0.03200553357601166
     skipped: false
   - step: 36
-    loss: 0.027812376618385315
+    loss: 0.0264988262206316
     skipped: false
   - step: 37
-    loss: 0.03352160006761551
+    loss: 0.03197084367275238
     skipped: false
   - step: 38
-    loss: 0.03168321028351784
+    loss: 0.03079240210354328
     skipped: false
   - step: 39
-    loss: 0.027654338628053665
+    loss: 0.026424778625369072
     skipped: false
   - step: 40
-    loss: 0.04045439139008522
+    loss: 0.038998961448669434
     skipped: false
   - step: 41
-    loss: 0.03153136000037193
+    loss: 0.029938220977783203
     skipped: false
   - step: 42
-    loss: 0.03898671641945839
+    loss: 0.03753485903143883
     skipped: false
   - step: 43
-    loss: 0.03469192236661911
+    loss: 0.03361476585268974
     skipped: false
   - step: 44
-    loss: 0.06259935349225998
+    loss: 0.06220300495624542
     skipped: false
   - step: 45
-    loss: 0.03461269289255142
+    loss: 0.033579401671886444
     skipped: false
   - step: 46
-    loss: 0.02802009880542755
+    loss: 0.027317078784108162
     skipped: false
   - step: 47
-    loss: 0.027692032977938652
+    loss: 0.025508422404527664
     skipped: false
   - step: 48
-    loss: 0.033741820603609085
+    loss: 0.032887060195207596
     skipped: false
   - step: 49
-    loss: 0.030715353786945343
+    loss: 0.029722090810537338
     skipped: false
   - step: 50
-    loss: 0.08760686218738556
+    loss: 0.08678337931632996
     skipped: false
   - step: 51
-    loss: 0.03202570602297783
+    loss: 0.030580919235944748
     skipped: false
   - step: 52
-    loss: 0.05002409964799881
+    loss: 0.04816325381398201
     skipped: false
   - step: 53
-    loss: 0.039130136370658875
+    loss: 0.0378432422876358
     skipped: false
   - step: 54
-    loss: 0.029219534248113632
+    loss: 0.028828559443354607
     skipped: false
   - step: 55
-    loss: 0.04018741101026535
+    loss: 0.038877878338098526
     skipped: false
   - step: 56
-    loss: 0.03912237286567688
+    loss: 0.03786911070346832
     skipped: false
   - step: 57
-    loss: 0.061900798231363297
+    loss: 0.06208103895187378
     skipped: false
   - step: 58
-    loss: 0.027167513966560364
+    loss: 0.026615340262651443
     skipped: false
   - step: 59
-    loss: 0.045326489955186844
+    loss: 0.04471942037343979
     skipped: false
   - step: 60
-    loss: 0.033011555671691895
+    loss: 0.032024189829826355
     skipped: false
   - step: 61
-    loss: 0.051655806601047516
+    loss: 0.04996825382113457
     skipped: false
   - step: 62
-    loss: 0.026080923154950142
+    loss: 0.024425949901342392
     skipped: false
   - step: 63
-    loss: 0.040061257779598236
+    loss: 0.038842152804136276
     skipped: false
   - step: 64
-    loss: 0.030380364507436752
+    loss: 0.029393548145890236
     skipped: false
   - step: 65
-    loss: 0.040031708776950836
+    loss: 0.038826584815979004
     skipped: false
   - step: 66
-    loss: 0.04492895305156708
+    loss: 0.04436391964554787
     skipped: false
   - step: 67
-    loss: 0.04489344358444214
+    loss: 0.04434879869222641
     skipped: false
   - step: 68
-    loss: 0.04506927728652954
+    loss: 0.04467414692044258
     skipped: false
   - step: 69
-    loss: 0.031193634495139122
+    loss: 0.030470140278339386
     skipped: false
   - step: 70
-    loss: 0.03887007385492325
+    loss: 0.03773180767893791
     skipped: false
   - step: 71
-    loss: 0.0387006513774395
+    loss: 0.037343282252550125
     skipped: false
   - step: 72
-    loss: 0.049968041479587555
+    loss: 0.04988706111907959
     skipped: false
   - step: 73
-    loss: 0.03849641978740692
+    loss: 0.037396546453237534
     skipped: false
   - step: 74
-    loss: 0.08662661910057068
+    loss: 0.08611507713794708
     skipped: false
   - step: 75
-    loss: 0.031923118978738785
+    loss: 0.031394295394420624
     skipped: false
   - step: 76
-    loss: 0.038547102361917496
+    loss: 0.03731641545891762
     skipped: false
   - step: 77
-    loss: 0.044621460139751434
+    loss: 0.04428277164697647
     skipped: false
   - step: 78
-    loss: 0.026761198416352272
+    loss: 0.02609967440366745
     skipped: false
   - step: 79
-    loss: 0.032459575682878494
+    loss: 0.031767915934324265
     skipped: false
   - step: 80
-    loss: 0.02549770660698414
+    loss: 0.024162068963050842
     skipped: false
   config:
     method: svgf
@@ -319,7 +382,13 @@ tuning:
       - out/data/neural_train_x1/small_lights_1
       - out/data/neural_train_x1/disocclusion_1
       - out/data/neural_train_x1/light_switch_1
-      val: []
+      val:
+      - out/data/val96/diffuse_box_x1
+      - out/data/val96/glossy_gallery_x1
+      - out/data/val96/mirror_glass_x1
+      - out/data/val96/small_lights_x1
+      - out/data/val96/disocclusion_x1
+      - out/data/val96/light_switch_x1
       renders:
       - config: configs/data/neural_train_x1.yaml
         out: out/data/neural_train_x1
@@ -354,4 +423,5 @@ tuning:
       log_every: 5
       tensorboard: true
       threads: 1
+      init: null
       stop_after: null

@@ -5,7 +5,8 @@ low. A pixel p gets n(p) = clamp(ceil(log2(sqrt(var_p) / (target L_p))), min_lev
 5x5 B3 level roughly halves the remaining noise std. Level i then runs *only* on the pixels with n(p) > i: they
 are compacted into a list and their 24 taps are gathered by flat index (cost ~ active pixels x taps), while
 pixels that stopped keep their value (and are still read as taps by active neighbours).
-:func:`dense_masked_level` is the same computation done densely (for tests and the benchmark comparison).
+:func:`dense_masked_level` is the same computation done densely (for tests and the benchmark comparison), and
+:func:`dense_adaptive_atrous` the whole adaptive filter that way (the ONNX export).
 """
 
 from __future__ import annotations
@@ -95,6 +96,23 @@ def dense_masked_level(illum: Tensor, variance: Tensor, guide: Guide, params, le
     """The same level computed everywhere and kept where ``mask`` (B, 1, H, W bool): no work saved."""
     fi, fv = svgf_level(illum, variance, guide, params, level)
     return torch.where(mask, fi, illum), torch.where(mask, fv, variance)
+
+
+def dense_adaptive_atrous(illum: Tensor, variance: Tensor, guide: Guide, params, counts: Tensor,
+                          feedback_level: int) -> tuple[Tensor, Tensor]:
+    """:func:`adaptive_atrous` with per-pixel ``counts`` and no data-dependent shapes or host-side tests (what the
+    ONNX export runs): every level is computed for all pixels and kept where counts > i (:func:`dense_masked_level`,
+    with stopped pixels masked out as taps exactly as there). Levels after the last active one are identities, as
+    the early exit leaves them; where no pixel reaches ``feedback_level`` the history gets the unfiltered input,
+    which is what that early exit feeds back. Returns (filtered, feedback)."""
+    initial = feedback = illum
+    for i in range(int(params.levels)):
+        mask = counts > i
+        g = dataclasses.replace(guide, hit=guide.hit * mask.to(guide.hit.dtype))
+        illum, variance = dense_masked_level(illum, variance, g, params, i, mask)
+        if i == feedback_level:
+            feedback = torch.where(mask.any(), illum, initial)
+    return illum, feedback
 
 
 def adaptive_atrous(illum: Tensor, variance: Tensor, guide: Guide, params, counts: Tensor | None,

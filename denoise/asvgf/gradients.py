@@ -44,7 +44,8 @@ def sample_gradients(reshade_lum: Tensor, prev_lum: Tensor, prev: PrevGeometry) 
     # brightest previous luminance among the stratum's surface pixels (background: no re-shaded surface)
     score = torch.where((inside > 0) & (s[:, 6] > 0), s[:, 1], torch.full_like(s[:, 1], -1.0))
     pick = score.argmax(1, keepdim=True)
-    chosen = s.gather(2, pick[:, None].expand(-1, s.shape[1], -1, -1, -1)).squeeze(2)  # (B, 7, h3, w3)
+    # expand_as, not expand(-1, C, ...): the traced ONNX export needs the target shape as a tensor
+    chosen = s.gather(2, pick[:, None].expand_as(s[:, :, :1])).squeeze(2)  # (B, 7, h3, w3)
     l_re, l_prev = chosen[:, 0:1], chosen[:, 1:2]
     grad = torch.cat([l_re - l_prev, torch.maximum(l_re, l_prev)], 1)
     return grad, chosen[:, 2:7]
@@ -85,7 +86,11 @@ def antilag_lambda(grad: Tensor, tolerance, dilate: bool) -> Tensor:
 def to_full_res(lam: Tensor, size: tuple[int, int]) -> Tensor:
     """Nearest (per-stratum) upsampling of (B, 1, h3, w3) to (B, 1, H, W) of the previous frame's grid."""
     h, w = size
-    return lam.repeat_interleave(STRATUM, -2).repeat_interleave(STRATUM, -1)[..., :h, :w]
+    # index_select by pixel // 3, not repeat_interleave: same values, and torch's traced ONNX export of
+    # repeat_interleave corrupts other reshapes of the graph (it rewrites a shared -1 constant)
+    rows = torch.div(torch.arange(h, device=lam.device), STRATUM, rounding_mode="floor")
+    cols = torch.div(torch.arange(w, device=lam.device), STRATUM, rounding_mode="floor")
+    return lam.index_select(-2, rows).index_select(-1, cols)
 
 
 def gradient_lambda(reshade: Tensor, prev_lum: Tensor, prev: PrevGeometry, params, max_radiance: float) -> Tensor:

@@ -14,13 +14,18 @@ from ..common.weights import luminance_exponent
 from .weights import geometry_weight, lobe_cos, normal_weight, roughness_weight
 
 
-def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor) -> Tensor:
+def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor, shortcut: bool = True, of_mean: bool = False
+                ) -> Tensor:
     """max(0, m2 - m1^2) of the moments; young pixels (h < 4, NRD's spatial variance estimation) use the 5x5
-    luminance variance of the signal instead, so their first frames are filtered hard."""
+    luminance variance of the signal instead, so their first frames are filtered hard. ``of_mean`` divides by the
+    history length h (the variance of the accumulated mean). ``shortcut=False`` always computes the 5x5 estimate
+    (same result without the host-side "any pixel young?" test: the ONNX export)."""
+    if of_mean:
+        return variance_of(packed, filtered, hit, shortcut) / packed[:, 8:9].clamp_min(1)
     m = packed[:, 6:8]
     var = (m[:, 1:2] - m[:, 0:1] ** 2).clamp_min(0)
     young = packed[:, 8:9] < 4
-    if not bool(young.any()):
+    if shortcut and not bool(young.any()):
         return var
     lum = luminance(filtered)
     mu = box_mean(lum, 2, hit)

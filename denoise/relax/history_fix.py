@@ -6,34 +6,42 @@ import torch
 from torch import Tensor
 
 from ..common.gbuffer import Guide
+from ..common.reproject import _gather
 from ..common.taps import Padded
+from .params import pixel_radius
 from .weights import geometry_weight, lobe_cos, normal_weight
 
 
-def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params) -> Tensor:
+def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, shortcut: bool = True) -> Tensor:
     """Replace slow and fast colour of pixels with h <= history_fix_frames by a geometry-weighted sparse blur.
 
     One dense pass per distinct stride (h = 1..N gives N strides), each selected where it applies: the work is
-    done only for the strides that occur (a converged frame skips the pass entirely).
+    done only for the strides that occur (a converged frame skips the pass entirely). ``shortcut=False`` computes
+    the same blur with each pixel's own stride in one gathered pass (:func:`_per_pixel_stride`): no host-side
+    tests and no Python stride values, which depend on the image height (the ONNX export, any size per file).
     """
     n = int(params.history_fix_frames)
     h = packed[:, 8:9]
     if n <= 0:
         return packed
     young = h <= n + 0.5
-    if not bool(young.any()):
+    if shortcut and not bool(young.any()):
         return packed
     g = guide
     r = roughness if roughness is not None else torch.ones_like(g.depth)
     cos_l = lobe_cos(r, params.lobe_angle_fraction, params.lobe_angle_slack_deg)
     col = packed[:, 0:6]
     out = col
-    strides = sorted({max(1, int(round(params.history_fix_stride / (1 + k)))) for k in range(1, n + 1)})
+    base = pixel_radius(params.history_fix_stride, params, packed.shape[-2])
     hs = h.round().clamp(1, n)
-    stride_of_pixel = torch.round(params.history_fix_stride / (1 + hs)).clamp_min(1)
+    stride_of_pixel = torch.round(base / (1 + hs)).clamp_min(1)
+    if not shortcut:
+        out = _per_pixel_stride(col, g, cos_l, stride_of_pixel, params.depth_threshold)
+        return torch.cat([torch.where(young, out, col), packed[:, 6:]], 1)
+    strides = sorted({max(1, int(round(base / (1 + k)))) for k in range(1, n + 1)})
     for st in strides:
         sel = young & (stride_of_pixel == st)
-        if not bool(sel.any()):
+        if shortcut and not bool(sel.any()):
             continue
         pc, px, pn, ph = Padded(col, 2 * st), Padded(g.position, 2 * st), Padded(g.normal, 2 * st), Padded(g.hit, 2 * st)
         num, den = col, torch.ones_like(h)
@@ -49,3 +57,26 @@ def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params) 
                 den = den + w
         out = torch.where(sel, num / den, out)
     return torch.cat([out, packed[:, 6:]], 1)
+
+
+def _per_pixel_stride(col: Tensor, g: Guide, cos_l: Tensor, stride: Tensor, threshold: Tensor) -> Tensor:
+    """The 5x5 sparse blur of :func:`history_fix` with stride ``stride`` (B, 1, H, W) per pixel: its 24 taps
+    gathered by flat index, out-of-image taps weighted 0 (as the zero padding of the per-stride passes does), the
+    same weights summed in the same order."""
+    b, _, h, w = col.shape
+    ys, xs = torch.meshgrid(torch.arange(h, device=col.device), torch.arange(w, device=col.device), indexing="ij")
+    st = stride.long()
+    packed = torch.cat([col, g.position, g.normal, g.hit], 1)
+    num, den = col, torch.ones_like(g.hit)
+    for j in range(-2, 3):
+        for i in range(-2, 3):
+            if i == 0 and j == 0:
+                continue
+            qx, qy = xs + i * st, ys + j * st
+            on = ((qx >= 0) & (qx < w) & (qy >= 0) & (qy < h)).to(col.dtype)
+            v = _gather(packed, qy.clamp(0, h - 1) * w + qx.clamp(0, w - 1))
+            wq = (v[:, 12:13] * on * g.hit * geometry_weight(g.position, g.normal, g.depth, v[:, 6:9], threshold)
+                  * normal_weight(g.normal, v[:, 9:12], cos_l))
+            num = num + wq * v[:, 0:6]
+            den = den + wq
+    return num / den

@@ -52,6 +52,13 @@ class RelaxParams(ParamsBase):
                                           "NRD specularLobeAngleSlack 0.15", (0.0, 90.0))
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
+    radius_reference_height: int = setting(1080, "NRD's pixel radii (pre-pass radii, history-fix stride) are meant for "
+                                           "this image height and scale by H / it (0: unscaled); at 96x96 the "
+                                           "unscaled radii blur a third of the image", "this project (NRD: "
+                                           "unscaled, set 0; docs/DENOISERS.md 'ReLAX defaults')", (0, 8640))
+    variance_of_mean: bool = setting(True, "the a-trous luminance weight uses the variance of the accumulated "
+                                     "mean (moment variance / h) instead of a single sample's",
+                                     "this project (NRD: per-sample, set false; docs/DENOISERS.md 'ReLAX defaults')")
     max_radiance: float = setting(65504.0, "input radiance ceiling", "this project: fp16 max (NRD expects [0, 250])",
                                   (1.0, 1e30))
 
@@ -63,3 +70,9 @@ class RelaxState:
     diffuse: Tensor
     specular: Tensor | None  # None when the scene has no specular signal
     prev: PrevGeometry
+
+
+def pixel_radius(value: float, params, height: int) -> float:
+    """An NRD pixel radius at this image height (``radius_reference_height``; 0 keeps it as given)."""
+    ref = int(params.radius_reference_height)
+    return float(value) if ref <= 0 else float(value) * height / ref

@@ -19,20 +19,30 @@ _TAPS = [(math.sqrt((k + 0.5) / 8), k * 2.399963229728653) for k in range(8)]
 def frustum_size(depth: Tensor, fov_x: Tensor | None, size: tuple[int, int]) -> Tensor:
     """World size of min(W, H) pixels at view depth z (NRD PixelRadiusToWorld with the shorter side)."""
     w, h = size
-    tan = math.tan(math.radians(50.0) / 2) if fov_x is None else torch.tan(torch.deg2rad(fov_x.to(depth.dtype)) / 2
-                                                                            ).view(-1, 1, 1, 1)
-    return depth * 2 * tan * (min(w, h) / w)
+    # tan in float64: float32 tan differs by an ulp between torch and onnxruntime, and the radius it scales
+    # picks taps by rounding (tests/test_export_filters.py)
+    tan = math.tan(math.radians(50.0) / 2) if fov_x is None else torch.tan(torch.deg2rad(fov_x.double()) / 2
+                                                                            ).to(depth.dtype).view(-1, 1, 1, 1)
+    short = (w + h - abs(w - h)) / 2  # min(w, h) without a comparison: a traced (ONNX) size stays dynamic
+    return depth * 2 * tan * (short / w)
 
 
-def _rotation(h: int, w: int, frame_index: int, like: Tensor) -> Tensor:
-    """Per-pixel kernel rotation (a hash of the pixel and frame), so the 8 taps cover the disk over frames."""
-    ys, xs = torch.meshgrid(torch.arange(h, dtype=like.dtype), torch.arange(w, dtype=like.dtype), indexing="ij")
+def _rotation(h: int, w: int, frame_index: int | Tensor, like: Tensor) -> Tensor:
+    """Per-pixel kernel rotation (a hash of the pixel and frame), so the 8 taps cover the disk over frames.
+
+    float64 throughout (returned as float64): frac(sin(x) 43758) turns the last ulp of sin into 43758 ulps of the
+    angle, and float32 sin differs by an ulp between torch's CPU kernel (Sleef) and onnxruntime in ~19 % of pixels
+    (other backends have their own sinf), which moved prepass taps (measured 7e-3 tonemapped); float64 sin
+    differences (1e-16) stay far below what moves a tap.
+    ``frame_index``: the frame number (an int, or a float64 tensor of shape (1,) in the ONNX graph)."""
+    ys, xs = torch.meshgrid(torch.arange(h, dtype=torch.float64, device=like.device),
+                            torch.arange(w, dtype=torch.float64, device=like.device), indexing="ij")
     v = torch.frac(torch.sin(xs * 12.9898 + ys * 78.233 + frame_index * 0.61803) * 43758.5453)
     return (v * 2 * math.pi)[None, None]
 
 
 def prepass(signal: Tensor, hitdist: Tensor | None, guide: Guide, roughness: Tensor | None, radius: float,
-            params, fov_x: Tensor | None, frame_index: int) -> Tensor:
+            params, fov_x: Tensor | None, frame_index: int | Tensor) -> Tensor:
     """Blur ``signal`` (B, 3, H, W) over 8 taps within radius * saturate(hitdist / frustum) px.
 
     Weights: plane distance, lobe normal weight (diffuse: roughness 1), roughness weight (specular). The centre
@@ -55,10 +65,11 @@ def prepass(signal: Tensor, hitdist: Tensor | None, guide: Guide, roughness: Ten
     cos_l = lobe_cos(r, params.lobe_angle_fraction, params.lobe_angle_slack_deg)
     packed = torch.cat([signal, g.position, g.normal, g.hit, r], 1)
     num, den = signal, torch.ones_like(g.depth)
+    rad64 = rad.double()  # tap offsets are rounded: computed in float64 (see _rotation)
     for tr, ta in _TAPS:
         ang = rot + ta
-        ox = torch.round(rad * tr * torch.cos(ang)).long()
-        oy = torch.round(rad * tr * torch.sin(ang)).long()
+        ox = torch.round(rad64 * tr * torch.cos(ang)).long()
+        oy = torch.round(rad64 * tr * torch.sin(ang)).long()
         qx, qy = xs + ox, ys + oy
         on = ((qx >= 0) & (qx < w) & (qy >= 0) & (qy < h)).to(signal.dtype)
         idx = qy.clamp(0, h - 1) * w + qx.clamp(0, w - 1)

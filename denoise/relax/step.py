@@ -13,10 +13,10 @@ from ..common.reproject import PrevGeometry
 from ..common.upsample import to_output_size
 from .anti_firefly import anti_firefly
 from .atrous import relax_atrous, variance_of
-from .demodulate import remodulate, split
+from .demodulate import Signals, remodulate, split
 from .history_clamp import history_clamp
 from .history_fix import history_fix
-from .params import RelaxParams, RelaxState
+from .params import RelaxParams, RelaxState, pixel_radius
 from .prepass import prepass
 from .temporal import temporal
 
@@ -50,26 +50,45 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams) -> tuple[T
         (colour (B, 3, H_out, W_out) in the frame's dtype, new state).
     """
     s = split(frame, params.max_radiance)
+    diff, spec = prepass_signals(frame, s, params)
+    d_pack, s_pack = temporal(frame, s, diff, spec, state, params)
+    return finish(frame, s, d_pack, s_pack, params)
+
+
+def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tensor, Tensor | None]:
+    """Pass 1 on the diffuse and (when present) specular signal."""
     g = s.guide
     fov = frame.camera.fov_x if frame.camera is not None else None
-    diff = prepass(s.diffuse, s.diffuse_hitdist, g, None, params.prepass_radius_diffuse, params, fov, frame.index)
+    height = s.diffuse.shape[-2]
+    diff = prepass(s.diffuse, s.diffuse_hitdist, g, None, pixel_radius(params.prepass_radius_diffuse, params, height),
+                   params, fov, frame.index)
     spec = None
     if s.specular is not None:
-        spec = prepass(s.specular, s.specular_hitdist, g, g.roughness, params.prepass_radius_specular, params, fov,
+        spec = prepass(s.specular, s.specular_hitdist, g, g.roughness,
+                       pixel_radius(params.prepass_radius_specular, params, height), params, fov,
                        frame.index)
-    d_pack, s_pack = temporal(frame, s, diff, spec, state, params)
+    return diff, spec
+
+
+def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, params: RelaxParams,
+           shortcut: bool = True) -> tuple[Tensor, RelaxState]:
+    """Everything after the temporal pass: history fix, clamp, anti-firefly, a-trous, remodulation, new state.
+
+    ``shortcut=False`` skips none of the passes on host-side "no young pixel" tests (same result, branch-free:
+    the ONNX export, :mod:`rtdenoise.export.onnx_filters`)."""
+    g = s.guide
     outs = []
     for pack, specular, phi in ((d_pack, False, params.phi_luminance_diffuse),
                                 (s_pack, True, params.phi_luminance_specular)):
         if pack is None:
             outs.append(None)
             continue
-        pack = history_fix(pack, g, g.roughness if specular else None, params)
+        pack = history_fix(pack, g, g.roughness if specular else None, params, shortcut)
         pack = history_clamp(pack, g.hit, params.clamp_sigma_scale)
         sig = pack[:, 0:3]
         if params.anti_firefly:
             sig = anti_firefly(sig, g.hit)
-        var = variance_of(pack, sig, g.hit)
+        var = variance_of(pack, sig, g.hit, shortcut, params.variance_of_mean)
         outs.append((pack, relax_atrous(sig, var, g, g.roughness, phi, params, specular)))
     (d_pack, d_out), spec_res = outs[0], outs[1]
     s_out = None if spec_res is None else spec_res[1]

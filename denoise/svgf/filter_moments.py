@@ -43,13 +43,27 @@ def spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, pa
     return num_i / den, var
 
 
-def estimate_variance(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, params) -> tuple[Tensor, Tensor]:
-    """(illumination, variance): temporal variance where h >= variance_history, the spatial estimate below."""
+def mean_variance_factor(h: Tensor, params) -> Tensor:
+    """Variance of the temporally integrated colour relative to one sample's: 1/h while alpha = 1/h (a running
+    mean), alpha / (2 - alpha) once the exponential average settles (iid samples)."""
+    a = params.alpha_color
+    return torch.maximum(1 / h.clamp_min(1), a / (2 - a))
+
+
+def estimate_variance(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, params, shortcut: bool = True
+                      ) -> tuple[Tensor, Tensor]:
+    """(illumination, variance): temporal variance where h >= variance_history, the spatial estimate below; with
+    ``variance_of_mean`` scaled to the variance of the integrated colour (:func:`mean_variance_factor`).
+
+    ``shortcut`` skips the 7x7 pass when no pixel is young (a host-side test; the ONNX export passes False and
+    keeps the result branch-free)."""
     var = temporal_variance(moments)
-    young = h < params.variance_history
-    if params.variance_history <= 0 or not bool(young.any()):  # converged everywhere: skip the 7x7 pass
-        return illum, var
-    s_illum, s_var = spatial_estimate(illum, moments, h, guide, params)
-    if params.spatial_filters_color:  # Falcor replaces the colour too; the paper estimates only the variance
-        illum = torch.where(young, s_illum, illum)
-    return illum, torch.where(young, s_var, var)
+    if params.variance_history > 0 and not (shortcut and not bool((h < params.variance_history).any())):
+        young = h < params.variance_history
+        s_illum, s_var = spatial_estimate(illum, moments, h, guide, params)
+        if params.spatial_filters_color:  # Falcor replaces the colour too; the paper estimates only the variance
+            illum = torch.where(young, s_illum, illum)
+        var = torch.where(young, s_var, var)
+    if params.variance_of_mean:
+        var = var * mean_variance_factor(h, params)
+    return illum, var

@@ -18,8 +18,8 @@ class SVGFParams(ParamsBase):
                                "(lower: less noise, more lag)", "paper and Falcor 0.05")
     alpha_moments: Tensor = knob(0.2, 0.005, 1.0, "minimum blend weight of the new frame into the luminance moments",
                                  "paper and Falcor 0.2")
-    sigma_l: Tensor = knob(10.0, 0.1, 200.0, "luminance edge-stopping scale, in units of sqrt(variance) "
-                           "(higher: blurs more)", "Falcor 10 (paper 4)")
+    sigma_l: Tensor = knob(4.0, 0.1, 200.0, "luminance edge-stopping scale, in units of sqrt(variance) "
+                           "(higher: blurs more)", "paper 4 (Falcor 10; docs/DENOISERS.md 'SVGF defaults')")
     sigma_z: Tensor = knob(1.0, 0.01, 100.0, "depth edge-stopping scale, in units of fwidth(z) |p - q|", "paper/Falcor 1")
     sigma_n: Tensor = knob(128.0, 1.0, 512.0, "normal edge-stopping exponent on n_p . n_q (higher: sharper)",
                            "paper/Falcor 128")
@@ -31,8 +31,14 @@ class SVGFParams(ParamsBase):
                                                "(energy-preserving) instead of the centre's",
                                                "this project (paper/Falcor: centre only, set false)")
     levels: int = setting(4, "a-trous iterations (filter radius 2^(levels+1) px)", "Falcor 4 (paper 5)", (0, 8))
-    feedback_level: int = setting(1, "a-trous iteration whose output becomes the colour history "
-                                  "(-1: the unfiltered temporal result)", "Falcor 1 = second (paper 0 = first)", (-1, 7))
+    feedback_level: int = setting(-1, "a-trous iteration whose output becomes the colour history "
+                                  "(-1: the unfiltered temporal result)",
+                                  "this project -1: a filtered history is blurred again every frame (Falcor 1, "
+                                  "paper 0; docs/DENOISERS.md 'SVGF defaults')", (-1, 7))
+    variance_of_mean: bool = setting(True, "scale the variance that drives the luminance weight to the variance of "
+                                     "the integrated colour: x max(1/h, alpha/(2-alpha)) (tightens as history "
+                                     "grows)", "this project (paper/Falcor: per-sample variance, set false; "
+                                     "docs/DENOISERS.md 'SVGF defaults')")
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))
