@@ -22,8 +22,6 @@ methods:
   - {name: neural-tiny, method: neural}
   - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x1.onnx, scales: [1.0]}
   - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x2.onnx, scales: [2.0]}
-  - {name: neural-small, method: neural, model: models/checkpoints/small_x1.pt, scales: [1.0]}
-  - {name: neural-small-onnx, method: onnx, model: models/checkpoints/small_x1.onnx, scales: [1.0]}
   - {name: oidn-fast, method: oidn-fast}
   - {name: oidn-balanced, method: oidn-balanced}
   - {name: oidn-high, method: oidn-high}

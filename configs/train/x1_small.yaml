@@ -1,14 +1,18 @@
-# The `small` 1x model (158k params): one phase from scratch with the recipe the tiny model reached in four
-# (6-frame clips, temporal weight 2). Compared with tiny in `rtdenoise bench configs/bench/val.yaml`.
-# Reproduce: rtdenoise train configs/train/x1_small.yaml   (time and machine in docs/MODELS.md)
+# The `small` 1x model (158k parameters, 59k MAC/px): the tiny model's phase-1 recipe (configs/train/x1.yaml) at
+# size small. A first try with 6-frame clips and temporal weight 2 from scratch (runs/x1_small_try1) stalled at
+# 18.4 dB on val; this recipe (24 min) gives the same outputs: not shipped, under investigation (docs/MODELS.md).
+# Reproduce: rtdenoise train configs/train/x1_small.yaml
 model: {size: small, scale: 1.0, output: kpn}
 data:
   train: [out/data/neural_train_x1/random_0000, out/data/neural_train_x1/random_0001, out/data/neural_train_x1/random_0002, out/data/neural_train_x1/random_0003, out/data/neural_train_x1/random_0004, out/data/neural_train_x1/random_0005, out/data/neural_train_x1/random_0006, out/data/neural_train_x1/random_0007, out/data/neural_train_x1/random_0008, out/data/neural_train_x1/random_0009, out/data/neural_train_x1/random_0010, out/data/neural_train_x1/random_0011, out/data/neural_train_x1/diffuse_box_1, out/data/neural_train_x1/glossy_gallery_1, out/data/neural_train_x1/mirror_glass_1, out/data/neural_train_x1/small_lights_1, out/data/neural_train_x1/disocclusion_1, out/data/neural_train_x1/light_switch_1]
-  renders: [{config: configs/data/neural_train_x1.yaml, out: out/data/neural_train_x1}]
-  clip_frames: 6
+  val: [out/data/val96/diffuse_box_x1, out/data/val96/glossy_gallery_x1, out/data/val96/mirror_glass_x1, out/data/val96/small_lights_x1, out/data/val96/disocclusion_x1, out/data/val96/light_switch_x1]
+  renders:
+    - {config: configs/data/neural_train_x1.yaml, out: out/data/neural_train_x1}
+    - {config: configs/data/val96.yaml, out: out/data/val96}
+  clip_frames: 4
   warmup_frames: 2
   crop: 64
   batch: 4
-loss: {temporal_weight: 2.0}
+  workers: 0
 optim: {steps: 1500, lr: 0.002, warmup_steps: 50}
-run: {out: runs/x1_small, checkpoint_every: 250, log_every: 25, threads: 1}
+run: {out: runs/x1_small, checkpoint_every: 250, val_every: 100000, log_every: 25, threads: 1}
