@@ -217,12 +217,6 @@ def state_from_tensors(method: str, t: dict[str, Tensor], camera: Camera, valid:
     return impl.State(**base)
 
 
-def variance_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide, params) -> tuple[Tensor, Tensor]:
-    """:func:`rtdenoise.denoise.svgf.filter_moments.estimate_variance` without its host-side "any pixel young?"
-    shortcut: the spatial estimate always runs and ``where`` keeps the temporal variance where h is old enough."""
-    return estimate_variance(illum, moments, h, guide, params, shortcut=False)
-
-
 def tail_state(frame: Frame) -> dict[str, Tensor]:
     # + 0.0: an output that is an input unchanged would make the exporter name the input after the output
     return dict(jitter=frame.jitter + 0.0, camera_to_world=frame.camera.to_world + 0.0,
@@ -263,7 +257,7 @@ def filter_step(method: str, frame: Frame, state, valid: Tensor, params) -> tupl
     illum = torch.where(ok, illum_t, prep.illumination)
     moments = torch.where(ok, moments_t, sample_moments(prep.illumination))
     h = torch.where(ok, h_t, torch.ones_like(h_t))
-    illum, variance = variance_estimate(illum, moments, h, prep.guide, params)
+    illum, variance = estimate_variance(illum, moments, h, prep.guide, params, shortcut=False)  # branch-free
     if method == "asvgf" and params.adaptive_levels:
         counts = level_count(illum, variance, prep.guide.hit, params)
         filtered, feedback = dense_adaptive_atrous(illum, variance, prep.guide, params, counts, params.feedback_level)

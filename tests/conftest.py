@@ -60,3 +60,12 @@ def one_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(n)
+
+
+@pytest.fixture(scope="module")
+def room():
+    """Every frame of the bundled conformance room_x1 (all channels): the real input of the denoiser unit tests."""
+    from rtdenoise.sequence import Sequence
+
+    seq = Sequence(Path(__file__).parent / "data" / "conformance" / "room_x1")
+    return [seq.frame(i) for i in range(len(seq))]

@@ -20,12 +20,6 @@ ROOM = Path(__file__).parent / "data" / "conformance" / "room_x1"  # bundled cop
 pytestmark = pytest.mark.usefixtures("one_thread")
 
 
-@pytest.fixture(scope="module")
-def room():
-    seq = Sequence(ROOM)
-    return [seq.frame(i) for i in range(len(seq))]
-
-
 def tiny(frames, w=5, h=4, x=28, y=33, dtype=torch.float64):
     """A w x h crop over the sphere's edge and the floor, without camera (a crop's grid does not fit it)."""
     return [without_camera(crop(f, x, y, w, h)).to(dtype=dtype) for f in frames]

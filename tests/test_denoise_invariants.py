@@ -66,12 +66,8 @@ def frames_of(seq, method):
 
 
 def run(d, frames):
-    outs, state = [], None
     with torch.no_grad():
-        for f in frames:
-            o, state = d.step(f, state)
-            outs.append(o)
-    return outs, state
+        return d(frames)
 
 
 @pytest.mark.parametrize("method", METHODS)

@@ -23,12 +23,6 @@ ROOM = Path(__file__).parent / "data" / "conformance" / "room_x1"  # bundled cop
 pytestmark = pytest.mark.usefixtures("one_thread")
 
 
-@pytest.fixture(scope="module")
-def room():
-    seq = Sequence(ROOM)
-    return [seq.frame(i) for i in range(len(seq))]
-
-
 def window(frames, w=12, h=10, x=22, y=28):
     """A w x h window over the sphere, the cube and the floor (hits and background edges)."""
     return [crop(f, x, y, w, h) for f in frames]
@@ -45,13 +39,8 @@ def state_tensors(state):
 
 
 def run(method, frames, params=None):
-    d = Denoiser(method, params)
-    outs, state = [], None
     with torch.no_grad():
-        for f in frames:
-            o, state = d.step(f, state)
-            outs.append(o)
-    return outs, state
+        return Denoiser(method, params)(frames)
 
 
 def all_finite(outs, state):

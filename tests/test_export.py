@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 
 import numpy as np
 import onnx
@@ -16,6 +14,7 @@ from rtdenoise.metrics import tonemap
 from rtdenoise.models.config import ModelConfig
 from rtdenoise.models.network import RecurrentDenoiser
 from rtdenoise.sequence import Sequence
+from torchless import run_without_torch
 
 
 @pytest.fixture(scope="module")
@@ -61,27 +60,13 @@ def test_exported_graph_passes_full_check_and_carries_metadata(onnx_x2):
 
 
 def test_onnx_runs_in_a_process_that_cannot_import_torch(onnx_x2, conformance_dir):
-    code = f"""
-import sys, builtins
-real = builtins.__import__
-def guard(name, *a, **k):
-    if name == 'torch' or name.startswith('torch.'):
-        raise ImportError('torch is blocked in this test')
-    return real(name, *a, **k)
-builtins.__import__ = guard
-import numpy as np
-sys.path.insert(0, {str(__import__('pathlib').Path(__file__).resolve().parents[1] / 'export')!r})
-import runtime  # export/runtime.py alone: numpy + onnxruntime
+    run_without_torch(f"""
 rt = runtime.OnnxStep({str(onnx_x2)!r})
 frame = {{n: np.random.rand(1, {{'depth': 1, 'motion': 2}}.get(n, 3), 20, 30).astype(np.float32) for n in rt.frame_inputs}}
 y = rt.step(frame, np.zeros((1, 2), np.float32), (60, 40))
 y = rt.step(frame, np.zeros((1, 2), np.float32), (60, 40))
 assert y.shape == (1, 3, 40, 60) and np.isfinite(y).all()
-assert 'torch' not in sys.modules
-print('ok')
-"""
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr[-2000:]
+""")
 
 
 def test_fp16_export_is_close_and_finite_at_extremes(model_x2, tmp_path, conformance_dir):

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +25,7 @@ from rtdenoise.export.onnx_filters import FilterStep, _trace_export, export_filt
 from rtdenoise.export.runtime import OnnxStep
 from rtdenoise.metrics import tonemap
 from rtdenoise.sequence import Sequence
+from torchless import run_without_torch
 
 METHODS = ["svgf", "asvgf", "relax"]
 # stated, max abs on tonemapped output over the 4 frames of room_x1: the float16 graph vs the float32 torch step
@@ -305,17 +304,7 @@ def test_trace_export_refuses_a_data_dependent_python_branch(tmp_path):
 
 @pytest.mark.parametrize("method", METHODS)
 def test_filter_onnx_runs_in_a_process_that_cannot_import_torch(method, exported):
-    code = f"""
-import sys, builtins
-real = builtins.__import__
-def guard(name, *a, **k):
-    if name == 'torch' or name.startswith('torch.'):
-        raise ImportError('torch is blocked in this test')
-    return real(name, *a, **k)
-builtins.__import__ = guard
-import numpy as np
-sys.path.insert(0, {str(Path(__file__).resolve().parents[1] / 'export')!r})
-import runtime
+    run_without_torch(f"""
 rt = runtime.OnnxStep({str(exported(method))!r})
 rng = np.random.default_rng(0)
 h, w = 20, 30
@@ -335,11 +324,7 @@ assert y.shape == (1, 3, h, w) and np.isfinite(y).all()
 assert all(np.isfinite(s).all() for s in rt.state.values())
 history = rt.state['prev_history'] if 'prev_history' in rt.state else rt.state['prev_diffuse'][:, 8:9]
 assert float(history.max()) == 3.0, float(history.max())
-assert 'torch' not in sys.modules
-print('ok')
-"""
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr[-2000:]
+""")
 
 
 def extreme_frame(rt: OnnxStep, h: int = 12, w: int = 16) -> dict[str, np.ndarray]:

@@ -20,17 +20,15 @@ def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor, shortcut: bool = 
     luminance variance of the signal instead, so their first frames are filtered hard. ``of_mean`` divides by the
     history length h (the variance of the accumulated mean). ``shortcut=False`` always computes the 5x5 estimate
     (same result without the host-side "any pixel young?" test: the ONNX export)."""
-    if of_mean:
-        return variance_of(packed, filtered, hit, shortcut) / packed[:, 8:9].clamp_min(1)
     m = packed[:, 6:8]
     var = (m[:, 1:2] - m[:, 0:1] ** 2).clamp_min(0)
     young = packed[:, 8:9] < 4
-    if shortcut and not bool(young.any()):
-        return var
-    lum = luminance(filtered)
-    mu = box_mean(lum, 2, hit)
-    sv = (box_mean(lum * lum, 2, hit) - mu * mu).clamp_min(0)
-    return torch.where(young, torch.maximum(sv, var), var)
+    if not (shortcut and not bool(young.any())):
+        lum = luminance(filtered)
+        mu = box_mean(lum, 2, hit)
+        sv = (box_mean(lum * lum, 2, hit) - mu * mu).clamp_min(0)
+        var = torch.where(young, torch.maximum(sv, var), var)
+    return var / packed[:, 8:9].clamp_min(1) if of_mean else var
 
 
 def relax_atrous(signal: Tensor, variance: Tensor, guide: Guide, roughness: Tensor | None, phi_l: Tensor,
