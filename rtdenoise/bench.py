@@ -46,6 +46,8 @@ class MethodSpec(_Strict):
     full_pipeline: bool = Field(False, description="classical: ignore the sequence's contents flags and run every "
                                 "path (specular, emission); paired with the same method run normally in the "
                                 "'scene needs' table")
+    taa: bool = Field(False, description="follow the method with the engine's temporal anti-aliasing pass "
+                      "(rtdenoise.denoise.taa, Falcor's defaults); its time is included")
 
 
 class RenderSpec(_Strict):
@@ -95,7 +97,8 @@ def macs_of(spec: MethodSpec, seq: Sequence) -> float | None:
 def run_one(spec: MethodSpec, seq: Sequence, repeats: int, with_flip: bool, flip_every: int = 1) -> tuple[dict, list[torch.Tensor]]:
     times, outputs, desc = [], [], {}
     for r in range(repeats):
-        frames, desc = run_method(spec.method, seq, spec.params, spec.model, spec.overrides, spec.full_pipeline)
+        frames, desc = run_method(spec.method, seq, spec.params, spec.model, spec.overrides, spec.full_pipeline,
+                                  spec.taa)
         for i, out, ms in frames:
             times.append(ms)
             if r == 0:
@@ -127,12 +130,12 @@ def _probe_main(spec_json: str, seq_dir: str, threads: int) -> None:
     torch.set_num_threads(int(threads))
     spec = MethodSpec.model_validate_json(spec_json)
     seq = Sequence(seq_dir)
-    it, _ = run_method(spec.method, seq, spec.params, spec.model, spec.overrides)
+    it, _ = run_method(spec.method, seq, spec.params, spec.model, spec.overrides, taa=spec.taa)
     next(iter(it))  # warm-up: imports, weights, first-frame allocations
     del it
     Path("/proc/self/clear_refs").write_text("5")  # reset the high-water mark to the current RSS
     base = _status_kib("VmRSS")
-    it, _ = run_method(spec.method, seq, spec.params, spec.model, spec.overrides)
+    it, _ = run_method(spec.method, seq, spec.params, spec.model, spec.overrides, taa=spec.taa)
     for _ in it:
         pass
     print(json.dumps({"peak_mib": max(0, _status_kib("VmHWM") - base) / 1024}))
@@ -206,7 +209,7 @@ def pareto_plot(path: Path, rows: list[dict]) -> None:
 
 def _pair_key(spec: MethodSpec) -> str:
     """Same method, params and overrides: a full-pipeline row and its normal twin share it."""
-    return json.dumps([spec.method, str(spec.params), spec.overrides, str(spec.model)], sort_keys=True)
+    return json.dumps([spec.method, str(spec.params), spec.overrides, str(spec.model), spec.taa], sort_keys=True)
 
 
 def _contents_label(seq: Sequence) -> str:

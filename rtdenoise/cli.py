@@ -62,11 +62,11 @@ def main(argv: list[str] | None = None) -> int:
     if mod is None:
         print(f"rtdenoise {args.command}: not built yet (see the open issues); nothing was done", file=sys.stderr)
         return 2
-    from .errors import ConfigError, FormatError
+    from .errors import ConfigError, FormatError, TrainingCollapsed
 
     try:
         return int(mod.run(args) or 0)
-    except (FormatError, ConfigError, FileNotFoundError) as e:
+    except (FormatError, ConfigError, FileNotFoundError, TrainingCollapsed) as e:
         # bad input at the edge: one line that names the file/key, no traceback
         print(f"rtdenoise {args.command}: error: {e}", file=sys.stderr)
         return 1

@@ -41,3 +41,7 @@ class NonFiniteError(FormatError):
 
 class ConfigError(ValueError):
     """A YAML config or params file has an unknown/mistyped key or a bad value."""
+
+
+class TrainingCollapsed(RuntimeError):
+    """Training stopped: the gradient stayed exactly zero for ``optim.stall_steps`` steps (a collapsed network)."""

@@ -56,15 +56,36 @@ def _bicubic(x: torch.Tensor, size: tuple[int, int]) -> torch.Tensor:
     return F.interpolate(x, size=(size[1], size[0]), mode="bicubic", align_corners=False).clamp_min(0)
 
 
+def with_taa(frames: Iterator[tuple[int, torch.Tensor, float]], seq: Sequence
+             ) -> Iterator[tuple[int, torch.Tensor, float]]:
+    """A method's (index, output, ms) stream followed by TAA, driven by the sequence's motion vectors."""
+    from rtdenoise.denoise import taa
+
+    p, state = taa.Params(), None
+    motions = seq.frames(channels=["motion"]) if seq.has("motion") else None
+    for i, out, ms in frames:
+        motion = next(motions).motion if motions is not None else None
+        t = time.perf_counter()
+        with torch.no_grad():
+            out, state = taa.step(out, motion, state, p)
+        yield i, out, ms + (time.perf_counter() - t) * 1e3
+
+
 def run_method(method: str, seq: Sequence, params: str | Path | None = None, model: str | Path | None = None,
-               overrides: dict | None = None, full_pipeline: bool = False
+               overrides: dict | None = None, full_pipeline: bool = False, taa: bool = False
                ) -> tuple[Iterator[tuple[int, torch.Tensor, float]], dict]:
     """Start ``method`` on ``seq``; returns (iterator of (index, output, ms), description for run.json).
+
+    ``taa``: follow every output with the engine's temporal anti-aliasing pass (:mod:`rtdenoise.denoise.taa`,
+    Falcor's defaults); its time is added to each frame's ms.
 
     ``overrides``: classical parameter values replacing those of ``params`` (e.g. {"adaptive_levels": False}).
     ``full_pipeline``: classical methods ignore the sequence's ``contents`` and run every path (specular,
     emission) as if the scene had it: the cost that modelling only what the scene needs avoids.
     """
+    if taa:
+        frames, desc = run_method(method, seq, params, model, overrides, full_pipeline)
+        return with_taa(frames, seq), {**desc, "taa": "falcor defaults (rtdenoise.denoise.taa)"}
     size = tuple(seq.meta.output_size)
     if method == "noisy":
         def clean(f):
@@ -138,9 +159,10 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
     raise KeyError(f"unknown method {method!r}; choose from {', '.join(METHODS)}")
 
 
-def denoise_sequence(method: str, seq_dir: Path, out_dir: Path, params=None, model=None, preview=False) -> dict:
+def denoise_sequence(method: str, seq_dir: Path, out_dir: Path, params=None, model=None, preview=False,
+                     taa: bool = False) -> dict:
     seq = Sequence(seq_dir)
-    frames, desc = run_method(method, seq, params, model)
+    frames, desc = run_method(method, seq, params, model, taa=taa)
     writer = OutputWriter(out_dir, preview=preview)
     times = []
     for i, out, ms in tqdm(frames, total=len(seq), desc=f"denoise {method}", unit="frame", leave=False):
@@ -161,6 +183,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--model", type=Path, help="neural: checkpoint .pt (default: committed model for the scale)")
     p.add_argument("--out", type=Path, required=True, help="output folder: NNNN.exr, run.json")
     p.add_argument("--preview", action="store_true", help="also write tonemapped PNG previews")
+    p.add_argument("--taa", action="store_true", help="follow the denoiser with temporal anti-aliasing (Falcor's "
+                   "TAA pass, as an engine runs it; docs/DENOISERS.md)")
     p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: torch's default)")
 
 
@@ -170,7 +194,7 @@ def run(args: argparse.Namespace) -> int:
     method = args.method or (("onnx" if args.model.suffix == ".onnx" else "neural") if args.model else None)
     if method is None:
         raise SystemExit("rtdenoise denoise: give --method (or --model)")
-    r = denoise_sequence(method, args.sequence, args.out, args.params, args.model, args.preview)
-    print(f"{method}: {len(r['timings']['ms_per_frame'])} frames -> {args.out} "
+    r = denoise_sequence(method, args.sequence, args.out, args.params, args.model, args.preview, args.taa)
+    print(f"{method}{' + taa' if args.taa else ''}: {len(r['timings']['ms_per_frame'])} frames -> {args.out} "
           f"({r['timings']['ms_per_frame_median']:.1f} ms/frame median)")
     return 0

@@ -30,6 +30,8 @@ def test_tiny_bench_holds_every_method_with_finite_numbers(tmp_path, conformance
         assert r["peak_mib"] is not None and r["peak_mib"] >= 0
     assert got["neural"]["macs_per_px"] == pytest.approx(21024, rel=0.01)
     assert got["svgf"]["mean"]["psnr"] > got["noisy"]["mean"]["psnr"] + 5
+    assert "taa" in got["svgf+taa"]["desc"] and "taa" not in got["svgf"]["desc"]
+    assert got["svgf+taa"]["per_frame"][0]["psnr"] == pytest.approx(got["svgf"]["per_frame"][0]["psnr"])  # no history yet
     rows = list(csv.DictReader(open(tmp_path / "results.csv")))
     assert len(rows) == len(cfg.methods)
     assert (tmp_path / "pareto.png").stat().st_size > 10_000 and (tmp_path / "tables.md").exists()

@@ -12,7 +12,7 @@ import pytest
 import torch
 import yaml
 
-from rtdenoise.errors import ConfigError
+from rtdenoise.errors import ConfigError, TrainingCollapsed
 from rtdenoise.training.config import load_config
 from rtdenoise.training.train import train
 
@@ -71,6 +71,26 @@ def test_resumed_run_equals_uninterrupted_run(tmp_path, conformance_dir):
     wb = torch.load(tmp_path / "b" / "run" / "model.pt", weights_only=False)["state_dict"]
     for k in wa:
         assert torch.equal(wa[k], wb[k]), k
+
+
+def test_a_collapsed_network_stops_training_with_a_named_cause(tmp_path, conformance_dir):
+    """The failure that broke the first `small` runs: a kernel softmax saturated onto one candidate gives exactly
+    zero gradients for ever. Saturate it on purpose (head logit of the warped history at 1e4) and train."""
+    from rtdenoise.models.config import ModelConfig
+    from rtdenoise.models.infer import save_model
+    from rtdenoise.models.network import RecurrentDenoiser
+
+    model = RecurrentDenoiser(ModelConfig(size="tiny"))
+    with torch.no_grad():
+        model.head.bias[0] = 1e4
+    save_model(tmp_path / "saturated.pt", model)
+    seq = conformance_dir / "room_x1"
+    cfg = load_config(_config(tmp_path, seq), [f"run.init={tmp_path / 'saturated.pt'}", "optim.stall_steps=3"])
+    with pytest.raises(TrainingCollapsed, match=r"exactly 0 for 3 steps \(to step 3\).*lower optim\.lr"):
+        train(cfg)
+    # a healthy start is not stopped by the check
+    ok = load_config(_config(tmp_path / "ok", seq), [f"run.out={tmp_path / 'ok' / 'run'}", "optim.stall_steps=3"])
+    assert train(ok)["finished"]
 
 
 @pytest.mark.slow

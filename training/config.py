@@ -45,6 +45,9 @@ class OptimConfig(_Strict):
     warmup_steps: int = Field(0, ge=0, description="linear learning-rate warm-up")
     schedule: Literal["cosine", "constant"] = "cosine"
     grad_clip: float = Field(1.0, gt=0, description="max gradient norm")
+    stall_steps: int = Field(20, ge=0, description="stop with an error after this many consecutive steps whose "
+                             "gradient is exactly zero (a collapsed network, e.g. a saturated kernel softmax after "
+                             "too large an lr); 0: never")
 
 
 class RunConfig(_Strict):

@@ -12,6 +12,7 @@ import torch
 from torch.nn.parallel import DistributedDataParallel
 from torch.utils.data import DataLoader
 
+from rtdenoise.errors import TrainingCollapsed
 from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.models.infer import model_channels, run_sequence, save_model
 from rtdenoise.models.network import RecurrentDenoiser, count_parameters, macs_per_output_pixel
@@ -153,6 +154,7 @@ def train(cfg: TrainConfig, resume: bool = False) -> dict:
         runlog.record(0, "model", {"params": count_parameters(model),
                                    "macs_per_px": macs_per_output_pixel(RecurrentDenoiser(cfg.model))})
     history = []
+    zero_grad_run = 0
     t0 = time.perf_counter()
     step = start
     stop = cfg.optim.steps if cfg.run.stop_after is None else min(cfg.optim.steps, start + cfg.run.stop_after)
@@ -167,6 +169,12 @@ def train(cfg: TrainConfig, resume: bool = False) -> dict:
         else:  # a non-finite gradient (e.g. a corrupt frame) skips the update instead of poisoning the weights
             log.warning("step %d: non-finite gradient norm, update skipped", step)
         sched.step()
+        zero_grad_run = zero_grad_run + 1 if float(gnorm) == 0.0 else 0
+        if cfg.optim.stall_steps and zero_grad_run >= cfg.optim.stall_steps:
+            raise TrainingCollapsed(
+                f"{out}: the gradient has been exactly 0 for {zero_grad_run} steps (to step {step + 1}): the network "
+                f"has collapsed (its kernel softmax saturated or every ReLU died) and cannot learn again. Restart "
+                f"with a lower optim.lr (now {cfg.optim.lr:g}); optim.stall_steps=0 turns this check off")
         scalars = {"loss": float(loss.detach()), **terms, "lr": sched.get_last_lr()[0], "grad_norm": float(gnorm)}
         history.append(scalars["loss"])
         runlog.step(step + 1, scalars, write=(step + 1) % cfg.run.log_every == 0 or step == start)

@@ -11,6 +11,7 @@ methods:
   - {name: asvgf-fixed5, method: asvgf, overrides: {adaptive_levels: false}}
   - {name: relax, method: relax}
   - {name: relax-full, method: relax, full_pipeline: true}   # every path: what 'only what the scene needs' saves
+  - {name: svgf+taa, method: svgf, taa: true}   # followed by the engine's TAA pass (docs/DENOISERS.md)
   - {name: neural, method: neural}
   - {name: oidn-fast, method: oidn-fast}
   - {name: oidn-balanced, method: oidn-balanced}

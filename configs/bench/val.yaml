@@ -19,9 +19,16 @@ methods:
   - {name: relax, method: relax}
   - {name: relax-full, method: relax, full_pipeline: true}   # every path: what 'only what the scene needs' saves
   - {name: relax-tuned, method: relax, params: configs/tuned/relax.yaml}
+  # each followed by the engine's temporal anti-aliasing pass (rtdenoise.denoise.taa, Falcor's defaults)
+  - {name: bilateral+taa, method: bilateral, taa: true}
+  - {name: svgf+taa, method: svgf, taa: true}
+  - {name: asvgf+taa, method: asvgf, taa: true}
+  - {name: relax+taa, method: relax, taa: true}
   - {name: neural-tiny, method: neural}
+  - {name: neural-tiny+taa, method: neural, taa: true}
   - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x1.onnx, scales: [1.0]}
   - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x2.onnx, scales: [2.0]}
   - {name: oidn-fast, method: oidn-fast}
   - {name: oidn-balanced, method: oidn-balanced}
   - {name: oidn-high, method: oidn-high}
+  - {name: oidn-balanced+taa, method: oidn-balanced, taa: true}
