@@ -88,7 +88,8 @@ const [url, shots, moved] = [process.argv[2], process.argv[3], JSON.parse(proces
 
 @pytest.fixture(scope="module")
 def report_dir(tmp_path_factory) -> Path:
-    """A tiny real bench (smoke_x1: noisy, bilateral, svgf) whose report the page tests open."""
+    """A tiny real bench (smoke_x1: noisy, bilateral, svgf, svgf+taa) whose report the page tests open (a '+' in a
+    method name travels through file names and the page's selectors)."""
     from rtdenoise.bench import BenchConfig, bench
 
     torch.set_num_threads(1)
@@ -96,7 +97,8 @@ def report_dir(tmp_path_factory) -> Path:
     cfg = BenchConfig(sequences=[ROOT / "out/data/smoke/smoke_x1"],
                       renders=[{"config": ROOT / "configs/data/smoke.yaml", "out": ROOT / "out/data/smoke"}],
                       methods=[{"name": "noisy", "method": "noisy"}, {"name": "bilateral", "method": "bilateral"},
-                               {"name": "svgf", "method": "svgf"}], repeats=1, flip=False, memory=False,
+                               {"name": "svgf", "method": "svgf"},
+                               {"name": "svgf+taa", "method": "svgf", "taa": True}], repeats=1, flip=False, memory=False,
                       live_levels=[2, 3, 4])  # contiguous, holding the default (4) and the moved value (2)
     bench(cfg, out)
     return out

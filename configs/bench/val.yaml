@@ -28,6 +28,10 @@ methods:
   - {name: neural-tiny+taa, method: neural, taa: true}
   - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x1.onnx, scales: [1.0]}
   - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x2.onnx, scales: [2.0]}
+  - {name: neural-small, method: neural, model: models/checkpoints/small_x1.pt, scales: [1.0]}   # 1x only (docs/MODELS.md)
+  - {name: neural-small-onnx, method: onnx, model: models/checkpoints/small_x1.onnx, scales: [1.0]}
+  - {name: neural-base, method: neural, model: models/checkpoints/base_x1.pt, scales: [1.0]}
+  - {name: neural-base-onnx, method: onnx, model: models/checkpoints/base_x1.onnx, scales: [1.0]}
   - {name: oidn-fast, method: oidn-fast}
   - {name: oidn-balanced, method: oidn-balanced}
   - {name: oidn-high, method: oidn-high}
