@@ -42,7 +42,8 @@ def main() -> None:
         name, _, model = spec.partition(":")
         base, taa = (name[:-4], True) if name.endswith("+taa") else (name, False)
         it, _ = run_method(base, seq, model=model or None, taa=taa)
-        columns.append((name + (f" ({Path(model).stem})" if model else ""),
+        tag = "" if not model else Path(model).stem if Path(model).stem != "model" else Path(model).parent.name
+        columns.append((name + (f" ({tag})" if tag else ""),
                         {i: o for i, o, _ in it if i in a.frames}))
     h, w = refs[a.frames[0]].shape[-2:]
     z, label = a.zoom, 14

@@ -7,7 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 # G-buffer inputs the network can take (each optional: a diffuse-only model drops the specular ones).
-MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "jitter")
+MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "emission", "jitter")
 
 # Width of each size: (low-res feature width, full-res U-Net widths level 1/2/3). Chosen so that MAC per output
 # pixel lands near the targets stated in docs/MODELS.md (tiny <= 30k).

@@ -70,10 +70,15 @@ def gbuffer_features(frame: Frame, inputs: list[str]) -> Tensor:
             t = t.clamp(0.0, 1.0)
         elif name == "normal":
             t = t.clamp(-1.0, 1.0)
+        elif name == "emission":
+            # where the emitters are and whether they are lit (the colour alone cannot tell a switched-off emitter
+            # from a black surface), log-encoded like the illumination
+            t = torch.log1p(t.clamp(0.0, HDR_MAX))
         feats.append(t.to(frame.color.dtype))
     return torch.cat(feats, 1) if feats else frame.color.new_zeros(frame.color.shape[0], 0, *frame.color.shape[-2:])
 
 
 def feature_channels(inputs: list[str]) -> int:
-    sizes = {"albedo": 3, "specular_albedo": 3, "normal": 3, "depth": 1, "roughness": 1, "motion": 2, "jitter": 0}
+    sizes = {"albedo": 3, "specular_albedo": 3, "normal": 3, "depth": 1, "roughness": 1, "motion": 2, "emission": 3,
+             "jitter": 0}
     return sum(sizes[i] for i in inputs)

@@ -85,19 +85,19 @@ def test_fp16_export_is_close_and_finite_at_extremes(model_x2, tmp_path, conform
         assert np.isfinite(y).all()
 
 
-@pytest.mark.parametrize("scale", [1, 2])
-def test_committed_onnx_files_match_their_checkpoints_over_8_frames_at_two_resolutions(scale, render_sequence):
-    """The shipped models/checkpoints/default_x{1,2}.onnx against the committed .pt they were exported from, on real
-    renders at two sizes from the one file (what an engine loads is what the benches and tables measured)."""
+@pytest.mark.parametrize("name, scale", [("default_x1", 1), ("default_x2", 2), ("small_x1", 1), ("base_x1", 1)])
+def test_committed_onnx_files_match_their_checkpoints_over_8_frames_at_two_resolutions(name, scale, render_sequence):
+    """Every shipped models/checkpoints/*.onnx against the committed .pt it was exported from, on real renders at
+    two sizes from the one file (what an engine loads is what the benches and tables measured)."""
     from pathlib import Path
 
     from rtdenoise.models.infer import load_model
 
     ckpt = Path(__file__).resolve().parents[1] / "models" / "checkpoints"
-    model = load_model(ckpt / f"default_x{scale}.pt").eval()
-    meta = {p.key: p.value for p in onnx.load(str(ckpt / f"default_x{scale}.onnx")).metadata_props}
+    model = load_model(ckpt / f"{name}.pt").eval()
+    meta = {p.key: p.value for p in onnx.load(str(ckpt / f"{name}.onnx")).metadata_props}
     assert float(meta["scale"]) == scale
     for size in [(32, 32), (48, 24)]:
         seq = render_sequence("smoke", frames=8, output_size=size, scale=scale)
-        errs = _parity(model, ckpt / f"default_x{scale}.onnx", seq)
-        assert len(errs) == 8 and max(errs) <= 1e-4, (scale, size, errs)
+        errs = _parity(model, ckpt / f"{name}.onnx", seq)
+        assert len(errs) == 8 and max(errs) <= 1e-4, (name, size, errs)

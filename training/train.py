@@ -15,6 +15,8 @@ from torch.utils.data import DataLoader
 from rtdenoise.errors import TrainingCollapsed
 from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.models.infer import model_channels, run_sequence, save_model
+from rtdenoise.models.config import ModelConfig
+from rtdenoise.models.encoding import feature_channels
 from rtdenoise.models.network import RecurrentDenoiser, count_parameters, macs_per_output_pixel
 from rtdenoise.models.warp import motion_at_output, warp_previous_output
 from rtdenoise.sequence import Sequence
@@ -112,6 +114,25 @@ def ensure_data(cfg: TrainConfig) -> None:
         raise FileNotFoundError(f"sequence folders {still} do not exist and no data.renders entry produces them")
 
 
+def init_state(init: RecurrentDenoiser, target: ModelConfig, where) -> dict:
+    """The init model's weights for a model of config ``target``: the same config, or the same with inputs appended
+    at the end of ``model.inputs`` (fine-tuning with a new input). New input channels of the first convolution get
+    zero weights, so the expanded network starts out computing exactly what the init model computes."""
+    sd = dict(init.state_dict())
+    if init.cfg == target:
+        return sd
+    old, new = init.cfg.inputs, target.inputs
+    if init.cfg.model_copy(update={"inputs": new}) != target or new[:len(old)] != old:
+        raise ValueError(f"run.init {where}: its model config {init.cfg} differs from model: {target} (only inputs "
+                         f"appended at the end of model.inputs can be added to an init model)")
+    key = "lr_enc.0.0.weight"
+    w = sd[key]
+    extra = feature_channels(new) - feature_channels(old)
+    sd[key] = torch.cat([w, w.new_zeros(w.shape[0], extra, *w.shape[2:])], 1)
+    log.info("run.init %s: new inputs %s start with zero weights", where, new[len(old):])
+    return sd
+
+
 def train(cfg: TrainConfig, resume: bool = False) -> dict:
     d = distributed.init()
     if d.main:
@@ -130,9 +151,7 @@ def train(cfg: TrainConfig, resume: bool = False) -> dict:
         from rtdenoise.models.infer import load_model
 
         init = load_model(cfg.run.init)
-        if init.cfg != cfg.model:
-            raise ValueError(f"run.init {cfg.run.init}: its model config {init.cfg} differs from model: {cfg.model}")
-        model.load_state_dict(init.state_dict())
+        model.load_state_dict(init_state(init, cfg.model, cfg.run.init))
     ds = ClipDataset(cfg.data.train, model_channels(cfg.model), cfg.data.clip_frames, cfg.data.crop,
                      cfg.data.augment, cfg.data.exposure, cfg.run.seed, cfg.data.warmup_frames)
     if abs(ds.scale - cfg.model.scale) > 1e-6:

@@ -1,7 +1,7 @@
-# The `base` 1x model (389k parameters, 121k MAC/px, about OIDN balanced's cost), phase 1 of 2: 4-frame clips
+# The `base` 1x model (389k parameters, 121k MAC/px, about OIDN balanced's cost), phase 1 of 3: 4-frame clips
 # at lr 3e-4 (wider than small, so a smaller step; see configs/train/x1_small.yaml for why the lr matters).
 # Fewer steps than tiny/small: a base step costs ~2x a small one on these CPUs. Phase 2: x1_base_phase2.yaml.
-# Reproduce: rtdenoise train configs/train/x1_base.yaml && rtdenoise train configs/train/x1_base_phase2.yaml
+# Reproduce: rtdenoise train configs/train/x1_base.yaml && rtdenoise train configs/train/x1_base_phase2.yaml && rtdenoise train configs/train/x1_base_phase3.yaml
 model: {size: base, scale: 1.0, output: kpn}
 data:
   train: [out/data/neural_train_x1/random_0000, out/data/neural_train_x1/random_0001, out/data/neural_train_x1/random_0002, out/data/neural_train_x1/random_0003, out/data/neural_train_x1/random_0004, out/data/neural_train_x1/random_0005, out/data/neural_train_x1/random_0006, out/data/neural_train_x1/random_0007, out/data/neural_train_x1/random_0008, out/data/neural_train_x1/random_0009, out/data/neural_train_x1/random_0010, out/data/neural_train_x1/random_0011, out/data/neural_train_x1/diffuse_box_1, out/data/neural_train_x1/glossy_gallery_1, out/data/neural_train_x1/mirror_glass_1, out/data/neural_train_x1/small_lights_1, out/data/neural_train_x1/disocclusion_1, out/data/neural_train_x1/light_switch_1]

@@ -1,5 +1,5 @@
-# The `small` 1x model, phase 2 of 2: 6-frame clips, temporal weight 6 (as the tiny model's phase 4), from phase 1.
-# Shipped as models/checkpoints/small_x1.pt. Reproduce: see configs/train/x1_small.yaml.
+# The `small` 1x model, phase 2 of 3: 6-frame clips, temporal weight 6 (as the tiny model's phase 4), from phase 1.
+# Phase 3: configs/train/x1_small_phase3.yaml (shipped). Reproduce: see configs/train/x1_small.yaml.
 model: {size: small, scale: 1.0, output: kpn}
 data:
   train: [out/data/neural_train_x1/random_0000, out/data/neural_train_x1/random_0001, out/data/neural_train_x1/random_0002, out/data/neural_train_x1/random_0003, out/data/neural_train_x1/random_0004, out/data/neural_train_x1/random_0005, out/data/neural_train_x1/random_0006, out/data/neural_train_x1/random_0007, out/data/neural_train_x1/random_0008, out/data/neural_train_x1/random_0009, out/data/neural_train_x1/random_0010, out/data/neural_train_x1/random_0011, out/data/neural_train_x1/diffuse_box_1, out/data/neural_train_x1/glossy_gallery_1, out/data/neural_train_x1/mirror_glass_1, out/data/neural_train_x1/small_lights_1, out/data/neural_train_x1/disocclusion_1, out/data/neural_train_x1/light_switch_1]
