@@ -58,7 +58,7 @@ class RenderSpec(_Strict):
 class BenchConfig(_Strict):
     sequences: list[Path]
     renders: list[RenderSpec] = Field(default_factory=list, description="render missing sequences first")
-    methods: list[MethodSpec]
+    methods: list[MethodSpec] = Field(min_length=1, description="at least one method")
     repeats: int = Field(2, ge=1, description="timing passes over each sequence")
     flip: bool = Field(True, description="compute HDR-FLIP (slowest metric)")
     flip_every: int = Field(1, ge=1, description="HDR-FLIP on every k-th frame only (about 1 s per 96x96 frame)")

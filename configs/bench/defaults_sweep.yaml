@@ -16,6 +16,11 @@ methods:
   - {name: svgf-default, method: svgf}
   - {name: svgf-levels3, method: svgf, overrides: {"levels": 3}}
   - {name: svgf-levels5, method: svgf, overrides: {"levels": 5}}
+  - {name: svgf-alpha0.1, method: svgf, overrides: {"alpha_color": 0.1}}
+  - {name: svgf-alpha0.2, method: svgf, overrides: {"alpha_color": 0.2}}
+  - {name: svgf-alpha0.3, method: svgf, overrides: {"alpha_color": 0.3}}
+  - {name: asvgf-default, method: asvgf}
+  - {name: asvgf-alpha0.2, method: asvgf, overrides: {"alpha_color": 0.2}}
   - {name: relax-nrd, method: relax, overrides: {"radius_reference_height": 0, "variance_of_mean": false}}
   - {name: relax-scaled, method: relax, overrides: {"variance_of_mean": false}}
   - {name: relax-default, method: relax}
