@@ -57,3 +57,10 @@ def test_bench_pairs_each_method_with_its_full_pipeline_on_a_diffuse_scene(tmp_p
     # the skipped path carried nothing: the specular signal of a diffuse scene is zero
     assert abs(needs["relax"]["psnr_needed"] - needs["relax"]["psnr_full"]) < 0.05
     assert "what modelling only the scene's needs saves" in (tmp_path / "tables.md").read_text()
+
+
+def test_a_bench_without_methods_is_refused_naming_the_key():
+    from rtdenoise.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="methods"):
+        load_bench_config(ROOT / "configs/bench/smoke.yaml", ["methods=[]"])
