@@ -17,13 +17,14 @@ import torch
 from PIL import Image, ImageDraw
 
 from rtdenoise.methods import run_method
-from rtdenoise.metrics import psnr, tonemap
+from rtdenoise.metrics import psnr
+from rtdenoise.output import tonemap_srgb
 from rtdenoise.sequence import Sequence
 
 
 def to_rgb8(x: torch.Tensor) -> np.ndarray:
-    t = tonemap(x.float())[0].clamp(0, 1) ** (1 / 2.2)
-    return (t.permute(1, 2, 0).numpy() * 255 + 0.5).astype(np.uint8)
+    """The display mapping of every PNG this project writes (rtdenoise.output.tonemap_srgb)."""
+    return (np.clip(tonemap_srgb(x[0].float()).transpose(1, 2, 0), 0, 1) * 255 + 0.5).astype(np.uint8)
 
 
 def main() -> None:

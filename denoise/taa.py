@@ -32,12 +32,12 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor
 
-from rtdenoise.camera import pixel_centres
+from rtdenoise.models.warp import warp_previous_output
 
 from .common.color import luminance, rgb_to_ycocg, ycocg_to_rgb
 from .common.params import ParamsBase, knob
 from .common.precision import compute_dtype
-from .common.taps import box_sum
+from .common.taps import box_clamp
 
 NAME = "taa"
 
@@ -65,26 +65,15 @@ def _untonemap(t: Tensor) -> Tensor:
     return t / (1 - luminance(t)).clamp_min(1e-6)
 
 
-def motion_at(motion: Tensor, size: tuple[int, int]) -> Tensor:
-    """Motion vectors (B, 2, h, w) in input pixels -> (B, 2, H, W) in pixels of ``size`` (W, H); finite."""
+def motion_at(motion: Tensor, size: tuple[int, int]) -> tuple[Tensor, Tensor]:
+    """Motion vectors (B, 2, h, w) in input pixels, finite, at ``size`` (W, H) (nearest), and the per-axis
+    output/input scale (1, 2, 1, 1) that turns them into output pixels."""
     m = torch.nan_to_num(motion, nan=0.0, posinf=0.0, neginf=0.0).clamp(-1e4, 1e4)
     h, w = m.shape[-2:]
-    if (w, h) == tuple(size):
-        return m
-    sx, sy = size[0] / w, size[1] / h
-    m = F.interpolate(m, size=(size[1], size[0]), mode="nearest")
-    return m * torch.tensor([sx, sy], dtype=m.dtype).view(1, 2, 1, 1)
-
-
-def read_history(history: Tensor, motion: Tensor) -> tuple[Tensor, Tensor]:
-    """History (B, C, H, W) read at pixel centre + motion, bicubic; returns (values, on-screen mask (B, 1, H, W))."""
-    b, _, h, w = history.shape
-    src = pixel_centres((w, h), dtype=motion.dtype) + motion  # continuous position in the previous frame
-    on = ((src[:, 0:1] >= 0) & (src[:, 0:1] <= w) & (src[:, 1:2] >= 0) & (src[:, 1:2] <= h)).to(motion.dtype)
-    grid = torch.stack([src[:, 0] / w * 2 - 1, src[:, 1] / h * 2 - 1], -1)  # align_corners=False convention
-    values = F.grid_sample(history, grid.expand(b, -1, -1, -1), mode="bicubic", padding_mode="border",
-                           align_corners=False)
-    return values, on
+    scale = torch.tensor([size[0] / w, size[1] / h], dtype=m.dtype).view(1, 2, 1, 1)
+    if (w, h) != tuple(size):
+        m = F.interpolate(m, size=(size[1], size[0]), mode="nearest")
+    return m, scale
 
 
 def step(color: Tensor, motion: Tensor | None, state: State | None, params: Params) -> tuple[Tensor, State]:
@@ -107,16 +96,11 @@ def step(color: Tensor, motion: Tensor | None, state: State | None, params: Para
     if state is None:
         return c.to(dtype), State(y)
     h, w = c.shape[-2:]
-    m = torch.zeros_like(c[:, :2]) if motion is None else motion_at(motion.to(cdt), (w, h))
-    hist, on = read_history(state.history.to(cdt), m)
-    n = box_sum(torch.ones_like(y[:, :1]), 1)  # 9 inside, fewer at the border (zero padding)
-    mean = box_sum(y, 1) / n
-    std = (box_sum(y * y, 1) / n - mean * mean).clamp_min(0.0).add(1e-12).sqrt()
+    m, scale = (torch.zeros_like(c[:, :2]), 1.0) if motion is None else motion_at(motion.to(cdt), (w, h))
+    hist, on = warp_previous_output(state.history.to(cdt), m, scale, mode="bicubic")
     # the box always holds the current pixel: Falcor's variance box can exclude a local extremum, which is then
     # pulled towards its neighbours every frame, even on a static, noise-free image
-    lo = torch.minimum(mean - params.color_box_sigma * std, y)
-    hi = torch.maximum(mean + params.color_box_sigma * std, y)
-    hist = torch.minimum(torch.maximum(hist, lo), hi)
+    hist = box_clamp(hist, y, 1, params.color_box_sigma, torch.ones_like(y[:, :1]))
     a = params.alpha + (1 - params.alpha) * (1 - on)  # no history off screen: take the current frame
     out_y = hist + a * (y - hist)
     out = _untonemap(ycocg_to_rgb(out_y)).clamp(0.0, big)

@@ -38,16 +38,17 @@ def motion_at_output(motion: Tensor, jitter: Tensor, scale: float, out_size: tup
     return sample(motion, q)
 
 
-def warp_previous_output(prev: Tensor, motion_out: Tensor, scale: float) -> tuple[Tensor, Tensor]:
+def warp_previous_output(prev: Tensor, motion_out: Tensor, scale: float | Tensor, mode: str = "bilinear"
+                         ) -> tuple[Tensor, Tensor]:
     """Warp the previous output (B, C, Ho, Wo; unjittered output grid) to the current frame.
 
-    Output pixel q of frame t shows a surface whose previous projection is q + motion * scale (output pixels).
-    Returns (warped (B, C, Ho, Wo), on-screen mask (B, 1, Ho, Wo)).
+    Output pixel q of frame t shows a surface whose previous projection is q + motion * scale (output pixels;
+    ``scale`` a number or per-axis (1, 2, 1, 1)). Returns (warped (B, C, Ho, Wo), on-screen mask (B, 1, Ho, Wo)).
     """
     ho, wo = prev.shape[-2:]
     src = output_grid((wo, ho), prev) + motion_out * scale
     inside = ((src[:, 0:1] >= 0) & (src[:, 0:1] <= wo) & (src[:, 1:2] >= 0) & (src[:, 1:2] <= ho)).to(prev.dtype)
-    return sample(prev, src), inside
+    return sample(prev, src, mode), inside
 
 
 def jitter_splat(x: Tensor, jitter: Tensor, scale: float, out_size: tuple[int, int]) -> tuple[Tensor, Tensor]:

@@ -94,11 +94,15 @@ def macs_of(spec: MethodSpec, seq: Sequence) -> float | None:
     return OIDN_MACS.get(spec.method)
 
 
+def spec_frames(spec: MethodSpec, seq: Sequence):
+    """``run_method`` with everything the spec sets (the timed run and the memory probe must run the same thing)."""
+    return run_method(spec.method, seq, spec.params, spec.model, spec.overrides, spec.full_pipeline, spec.taa)
+
+
 def run_one(spec: MethodSpec, seq: Sequence, repeats: int, with_flip: bool, flip_every: int = 1) -> tuple[dict, list[torch.Tensor]]:
     times, outputs, desc = [], [], {}
     for r in range(repeats):
-        frames, desc = run_method(spec.method, seq, spec.params, spec.model, spec.overrides, spec.full_pipeline,
-                                  spec.taa)
+        frames, desc = spec_frames(spec, seq)
         for i, out, ms in frames:
             times.append(ms)
             if r == 0:
@@ -130,12 +134,12 @@ def _probe_main(spec_json: str, seq_dir: str, threads: int) -> None:
     torch.set_num_threads(int(threads))
     spec = MethodSpec.model_validate_json(spec_json)
     seq = Sequence(seq_dir)
-    it, _ = run_method(spec.method, seq, spec.params, spec.model, spec.overrides, taa=spec.taa)
+    it, _ = spec_frames(spec, seq)
     next(iter(it))  # warm-up: imports, weights, first-frame allocations
     del it
     Path("/proc/self/clear_refs").write_text("5")  # reset the high-water mark to the current RSS
     base = _status_kib("VmRSS")
-    it, _ = run_method(spec.method, seq, spec.params, spec.model, spec.overrides, taa=spec.taa)
+    it, _ = spec_frames(spec, seq)
     for _ in it:
         pass
     print(json.dumps({"peak_mib": max(0, _status_kib("VmHWM") - base) / 1024}))

@@ -6,7 +6,6 @@ import pytest
 import torch
 
 from rtdenoise.models.config import ModelConfig
-from rtdenoise.models.encoding import feature_channels
 from rtdenoise.models.network import (
     RecurrentDenoiser,
     count_parameters,
@@ -160,20 +159,15 @@ def test_reset_state_is_the_first_frame_and_ignores_stale_history():
 
 def test_an_appended_input_starts_from_the_init_models_exact_output(room):
     """Fine-tuning with a new input (phase 6 adds the emission): the expanded first convolution gets zero weights for
-    the new channels, so on real frames the new network equals the committed one until training moves them."""
-    from pathlib import Path
-
-    from rtdenoise.models.infer import load_model
+    the new channels, so on real frames the new network equals the init one until training moves them."""
     from rtdenoise.training.train import init_state
 
-    old = load_model(Path(__file__).resolve().parents[1] / "models/checkpoints/default_x1.pt")
-    base = old.cfg.model_copy(update={"inputs": [i for i in old.cfg.inputs if i != "emission"]})
-    init = RecurrentDenoiser(base)
-    init.load_state_dict({k: (v[:, :3 + feature_channels(base.inputs)] if k == "lr_enc.0.0.weight" else v)
-                          for k, v in old.state_dict().items()})
+    torch.manual_seed(0)
+    base = ModelConfig(size="tiny")
+    init = RecurrentDenoiser(base).eval()
     cfg = base.model_copy(update={"inputs": base.inputs + ["emission"]})
     new = RecurrentDenoiser(cfg)
-    new.load_state_dict(init_state(init.eval(), cfg, "test"))
+    new.load_state_dict(init_state(init, cfg, "test"))
     new.eval()
     sa = sb = None
     with torch.no_grad():

@@ -19,6 +19,8 @@ methods:
   - {name: svgf-alpha0.1, method: svgf, overrides: {"alpha_color": 0.1}}
   - {name: svgf-alpha0.2, method: svgf, overrides: {"alpha_color": 0.2}}
   - {name: svgf-alpha0.3, method: svgf, overrides: {"alpha_color": 0.3}}
+  - {name: svgf-alpha0.4, method: svgf, overrides: {"alpha_color": 0.4}}
+  - {name: svgf-alpha0.5, method: svgf, overrides: {"alpha_color": 0.5}}
   - {name: asvgf-default, method: asvgf}
   - {name: asvgf-alpha0.2, method: asvgf, overrides: {"alpha_color": 0.2}}
   - {name: relax-nrd, method: relax, overrides: {"radius_reference_height": 0, "variance_of_mean": false}}

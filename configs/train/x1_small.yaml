@@ -1,7 +1,7 @@
 # The `small` 1x model (158k parameters, 59k MAC/px), phase 1 of 3: 4-frame clips at lr 5e-4.
 # The tiny model's lr (2e-3) made this width collapse within 50 steps: the U-Net's activations grew ~10x per
-# level, the kernel softmax saturated onto the warped history and every gradient was exactly 0 (runs kept in
-# docs/MODELS.md "The small size"); 5e-4 trains. Phase 2: configs/train/x1_small_phase2.yaml.
+# level, the kernel softmax saturated onto the warped history and every gradient was exactly 0 (docs/MODELS.md
+# "The small and base sizes"); 5e-4 trains. Phase 2: configs/train/x1_small_phase2.yaml.
 # Reproduce: rtdenoise train configs/train/x1_small.yaml && rtdenoise train configs/train/x1_small_phase2.yaml && rtdenoise train configs/train/x1_small_phase3.yaml
 model: {size: small, scale: 1.0, output: kpn}
 data:

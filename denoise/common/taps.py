@@ -7,6 +7,7 @@ taps get weight 0 (no reflect/replicate padding, which would double-count border
 
 from __future__ import annotations
 
+import torch
 import torch.nn.functional as F
 from torch import Tensor
 
@@ -44,3 +45,15 @@ def box_sum(x: Tensor, radius: int) -> Tensor:
 def box_mean(x: Tensor, radius: int, weight: Tensor) -> Tensor:
     """Weighted (2r+1)^2 box mean sum(w x) / sum(w) over valid taps (``weight`` (B, 1, H, W), 0 = skip)."""
     return box_sum(x * weight, radius) / box_sum(weight, radius).clamp_min(1e-8)
+
+
+def box_clamp(value: Tensor, ref: Tensor, radius: int, sigma_scale, weight: Tensor) -> Tensor:
+    """Clamp ``value`` into mean +- sigma_scale * std of ``ref`` over the (2r+1)^2 box (``weight``: valid taps),
+    per channel; the box always holds ``ref`` itself, so a pixel on an edge (outside its neighbourhood's
+    mean +- k sigma) is not pulled towards its neighbours when value == ref. ReLAX's history clamp and TAA use it."""
+    m1 = box_mean(ref, radius, weight)
+    m2 = box_mean(ref * ref, radius, weight)
+    sigma = torch.sqrt((m2 - m1 * m1).clamp_min(0) + 1e-12)
+    lo = torch.minimum(m1 - sigma_scale * sigma, ref)
+    hi = torch.maximum(m1 + sigma_scale * sigma, ref)
+    return torch.minimum(torch.maximum(value, lo), hi)
