@@ -32,7 +32,7 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor
 
-from rtdenoise.models.warp import warp_previous_output
+from rtdenoise.resample import warp_previous_output
 
 from .common.color import luminance, rgb_to_ycocg, ycocg_to_rgb
 from .common.params import ParamsBase, knob

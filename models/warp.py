@@ -11,21 +11,7 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor
 
-
-def output_grid(out_size: tuple[int, int], like: Tensor) -> Tensor:
-    """Output pixel centres (1, 2, Ho, Wo) in output pixels."""
-    w, h = out_size
-    ys = torch.arange(h, device=like.device, dtype=like.dtype) + 0.5
-    xs = torch.arange(w, device=like.device, dtype=like.dtype) + 0.5
-    return torch.stack([xs.view(1, -1).expand(h, w), ys.view(-1, 1).expand(h, w)], 0)[None]
-
-
-def sample(img: Tensor, coords: Tensor, mode: str = "bilinear") -> Tensor:
-    """Read ``img`` (B, C, H, W) at continuous pixel coordinates ``coords`` (B, 2, h, w); outside -> border value."""
-    h, w = img.shape[-2:]
-    gx = coords[:, 0] * (2.0 / w) - 1.0
-    gy = coords[:, 1] * (2.0 / h) - 1.0
-    return F.grid_sample(img, torch.stack([gx, gy], -1), mode=mode, padding_mode="border", align_corners=False)
+from rtdenoise.resample import output_grid, sample, warp_previous_output  # noqa: F401  (re-exported)
 
 
 def motion_at_output(motion: Tensor, jitter: Tensor, scale: float, out_size: tuple[int, int]) -> Tensor:
@@ -36,19 +22,6 @@ def motion_at_output(motion: Tensor, jitter: Tensor, scale: float, out_size: tup
     """
     q = output_grid(out_size, motion) / scale - jitter.to(motion.dtype).view(-1, 2, 1, 1)
     return sample(motion, q)
-
-
-def warp_previous_output(prev: Tensor, motion_out: Tensor, scale: float | Tensor, mode: str = "bilinear"
-                         ) -> tuple[Tensor, Tensor]:
-    """Warp the previous output (B, C, Ho, Wo; unjittered output grid) to the current frame.
-
-    Output pixel q of frame t shows a surface whose previous projection is q + motion * scale (output pixels;
-    ``scale`` a number or per-axis (1, 2, 1, 1)). Returns (warped (B, C, Ho, Wo), on-screen mask (B, 1, Ho, Wo)).
-    """
-    ho, wo = prev.shape[-2:]
-    src = output_grid((wo, ho), prev) + motion_out * scale
-    inside = ((src[:, 0:1] >= 0) & (src[:, 0:1] <= wo) & (src[:, 1:2] >= 0) & (src[:, 1:2] <= ho)).to(prev.dtype)
-    return sample(prev, src, mode), inside
 
 
 def jitter_splat(x: Tensor, jitter: Tensor, scale: float, out_size: tuple[int, int]) -> tuple[Tensor, Tensor]:
