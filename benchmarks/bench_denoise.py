@@ -5,6 +5,7 @@ table and the PNG crops of docs/DENOISERS.md from the conformance sequences.
     python benchmarks/bench_denoise.py                      # eager, 256x256 and 1280x720, every method
     python benchmarks/bench_denoise.py --compile --rows main --sizes 256x256   # + torch.compile (minutes per shape)
     python benchmarks/bench_denoise.py --figures docs/img/denoise
+    python benchmarks/bench_denoise.py --rows remodulation    # supersampled vs this frame's remodulation factors
 
 Each measurement runs in its own process (peak memory = the rise of VmHWM over the resident size once inputs
 and warm-up are done; Linux ``clear_refs`` resets the peak). Inputs are synthetic frames (denoise.synthetic):
@@ -120,6 +121,13 @@ def run_benchmark(args) -> None:
             specs.append(("asvgf adaptive, target_noise 0.5", {"method": "asvgf", "size": SIZES[size],
                                                                "mode": "eager", "params": {"target_noise": 0.5,
                                                                                            "sparse_below": 1.0}}))
+    if "remodulation" in rows:  # what the supersampled remodulation factors cost (denoise/common/remodulation.py)
+        for size in args.sizes.split(","):
+            for m in ("svgf", "asvgf", "relax"):
+                if m in methods:
+                    specs.append((f"{m} supersampled factors", {"method": m, "size": SIZES[size], "mode": "eager"}))
+                    specs.append((f"{m} this frame's factors", {"method": m, "size": SIZES[size], "mode": "eager",
+                                                                "params": {"supersample_factors": False}}))
     if "contents" in rows:
         s = SIZES[args.sizes.split(",")[0]]
         specs += [
@@ -247,7 +255,8 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--compile", action="store_true", help="also measure torch.compile'd steps")
     ap.add_argument("--rows", default="main,levels,contents",
-                    help="which groups: main (every method), levels (A-SVGF level counts), contents (scene needs)")
+                    help="which groups: main (every method), levels (A-SVGF level counts), contents (scene needs), "
+                         "remodulation (supersampled factors on / off)")
     ap.add_argument("--timeout", type=float, default=1800, help="seconds per measurement")
     ap.add_argument("--json", help="also write the results here")
     ap.add_argument("--figures", help="write the quality table and PNG crops to this folder instead")

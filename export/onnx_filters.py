@@ -47,10 +47,11 @@ from rtdenoise.denoise import method as method_module
 from rtdenoise.denoise.asvgf.adaptive_atrous import dense_adaptive_atrous, level_count
 from rtdenoise.denoise.asvgf.gradients import gradient_lambda
 from rtdenoise.denoise.common.color import luminance
-from rtdenoise.denoise.common.inputs import prepare
+from rtdenoise.denoise.common.inputs import factors_of, prepare, with_factors
+from rtdenoise.denoise.common.remodulation import supersample_factors
 from rtdenoise.denoise.common.precision import storer
 from rtdenoise.denoise.common.reproject import PrevGeometry
-from rtdenoise.denoise.relax.demodulate import split as relax_split
+from rtdenoise.denoise.relax.demodulate import factors_of as relax_factors_of, split as relax_split
 from rtdenoise.denoise.relax.step import finish as relax_finish, prepass_signals
 from rtdenoise.denoise.relax.temporal import fresh, temporal as relax_temporal
 from rtdenoise.denoise.svgf.atrous import atrous
@@ -81,6 +82,8 @@ SVGF_STATE = {
     "depth": (1, "this frame's sanitised depth (0 on background): the next frame's reprojection test"),
     "normal": (3, "this frame's sanitised normal (0 on background)"),
     "hit": (1, "1 where the pixel hit a surface with finite G-buffers, else 0"),
+    "factors": (7, "supersampled remodulation factors (denoise/common/remodulation.py): albedo factor 0:3, emission "
+                   "3:6, frame count 6:7"),
 }
 ASVGF_STATE = {**SVGF_STATE, "luminance": (1, "luminance of this frame's sanitised noisy colour (gradient baseline)")}
 RELAX_STATE = {
@@ -92,6 +95,8 @@ RELAX_STATE = {
     "depth": SVGF_STATE["depth"],
     "normal": SVGF_STATE["normal"],
     "hit": SVGF_STATE["hit"],
+    "factors": (10, "supersampled remodulation factors (denoise/common/remodulation.py): NRD diffuse factor 0:3, "
+                    "specular factor 3:6, emission 6:9, frame count 9:10"),
 }
 TAIL_STATE = {
     "jitter": ("(B, 2)", "this frame's jitter (input pixels)"),
@@ -103,13 +108,15 @@ FRAME_INDEX_DOC = ("ReLAX: this frame's number (B,) int64, seeds the prepass's p
 # TracerWarnings whose traced constant is right for every input the graph accepts (H, W >= 4): a size test on
 # image axes (gbuffer fwidth: axis length < 2), a channel-count test (reprojection: object id packed or not), and
 # ReLAX's "pre-pass off" test on its radius setting scaled by H / radius_reference_height (its sign is the
-# setting's at every H)
-TRACE_OK = ("if n < 2:", "if v.shape[1] > nh + 5:", "if radius <= 0:")
+# setting's at every H), and the supersampled factors' channel-count test (fixed per graph)
+TRACE_OK = ("if n < 2:", "if v.shape[1] > nh + 5:", "if radius <= 0:",
+            "if previous is None or previous.shape[1] != factors.shape[1] + 1:")
 
 
-def image_state(method: str) -> dict[str, tuple[int, str]]:
-    """State tensors of size (B, C, H, W): name -> (C, meaning)."""
-    return {"svgf": SVGF_STATE, "asvgf": ASVGF_STATE, "relax": RELAX_STATE}[method]
+def image_state(method: str, supersample_factors: bool = True) -> dict[str, tuple[int, str]]:
+    """State tensors of size (B, C, H, W): name -> (C, meaning); ``factors`` only with ``supersample_factors``."""
+    img = {"svgf": SVGF_STATE, "asvgf": ASVGF_STATE, "relax": RELAX_STATE}[method]
+    return img if supersample_factors else {k: v for k, v in img.items() if k != "factors"}
 
 
 # --- the camera inverse as ONNX ops ------------------------------------------------------------------------
@@ -209,9 +216,11 @@ def state_from_tensors(method: str, t: dict[str, Tensor], camera: Camera, valid:
                       torch.where(_ok(valid, camera.fov_x), t["fov_x"], camera.fov_x), camera.near, camera.far)
     prev = PrevGeometry(t["depth"], t["normal"], t["hit"], t["jitter"], prev_cam)
     impl = method_module(method)
+    factors = t.get("factors")
     if method == "relax":
-        return impl.State(t["diffuse"], t["specular"], prev)
-    base = dict(illumination=t["illumination"], moments=t["moments"], history=t["history"], prev=prev)
+        return impl.State(t["diffuse"], t["specular"], prev, factors)
+    base = dict(illumination=t["illumination"], moments=t["moments"], history=t["history"], prev=prev,
+                factors=factors)
     if method == "asvgf":
         return impl.State(**base, luminance=t["luminance"])
     return impl.State(**base)
@@ -231,9 +240,15 @@ def relax_step(frame: Frame, state, valid: Tensor, params) -> tuple[Tensor, dict
     d_t, s_t = relax_temporal(frame, s, diff, spec, state, params)
     ok = _ok(valid, d_t)
     d_pack, s_pack = torch.where(ok, d_t, fresh(diff)), torch.where(ok, s_t, fresh(spec))
-    out, st = relax_finish(frame, s, d_pack, s_pack, params, shortcut=False)
+    prev_factors = None
+    if params.supersample_factors:  # no history: this frame's factors, count 1 (as the torch step's None)
+        cur = relax_factors_of(s)
+        prev_factors = torch.where(ok, state.factors.to(cur.dtype), torch.cat([cur, torch.ones_like(cur[:, :1])], 1))
+    out, st = relax_finish(frame, s, d_pack, s_pack, params, shortcut=False, prev_factors=prev_factors)
     new = {"diffuse": st.diffuse, "specular": st.specular, "depth": st.prev.depth, "normal": st.prev.normal,
            "hit": st.prev.hit}
+    if st.factors is not None:
+        new["factors"] = st.factors
     return out, new | tail_state(frame)
 
 
@@ -252,7 +267,7 @@ def filter_step(method: str, frame: Frame, state, valid: Tensor, params) -> tupl
     if method == "asvgf":
         lam_prev = gradient_lambda(frame.reshade, state.luminance.to(prep.cdt), state.prev, params,
                                    params.max_radiance)
-    illum_t, moments_t, h_t, _ = temporal_accumulate(frame, prep, state, params, lam_prev)
+    illum_t, moments_t, h_t, _, conf_t = temporal_accumulate(frame, prep, state, params, lam_prev)
     ok = _ok(valid, illum_t)
     illum = torch.where(ok, illum_t, prep.illumination)
     moments = torch.where(ok, moments_t, sample_moments(prep.illumination))
@@ -263,11 +278,19 @@ def filter_step(method: str, frame: Frame, state, valid: Tensor, params) -> tupl
         filtered, feedback = dense_adaptive_atrous(illum, variance, prep.guide, params, counts, params.feedback_level)
     else:
         filtered, feedback = atrous(illum, variance, prep.guide, params, params.levels, params.feedback_level)
-    out = modulate(filtered, prep, params.albedo_eps).to(prep.dtype)
     store = storer(prep.dtype)
     g = prep.guide
     new = {"illumination": store(feedback), "moments": store(moments), "history": store(h),
            "depth": store(g.depth), "normal": store(g.normal), "hit": store(g.hit)}
+    if params.supersample_factors:  # no history: this frame's factors, count 1 (as the torch step's None)
+        cur = factors_of(prep)
+        first = torch.cat([cur, torch.ones_like(cur[:, :1])], 1)
+        factors, new["factors"] = supersample_factors(cur, torch.where(ok, state.factors.to(cur.dtype), first),
+                                                      frame.motion, torch.where(ok, conf_t, torch.zeros_like(conf_t)),
+                                                      g.hit, params.factor_alpha, params.factor_box_sigma)
+        new["factors"] = store(new["factors"])
+        prep = with_factors(prep, factors)
+    out = store(modulate(filtered, prep, params.albedo_eps))  # clamped to the storage dtype's range
     if method == "asvgf":
         new["luminance"] = store(luminance(prep.color))
     return out, new | tail_state(frame)
@@ -290,8 +313,8 @@ def optional_inputs(method: str) -> list[str]:
     return list(RELAX_OPTIONAL if method == "relax" else OPTIONAL_INPUTS)
 
 
-def state_names(method: str) -> list[str]:
-    return list(image_state(method)) + list(TAIL_STATE)
+def state_names(method: str, supersample_factors: bool = True) -> list[str]:
+    return list(image_state(method, supersample_factors)) + list(TAIL_STATE)
 
 
 def check_exportable(method: str, params) -> None:
@@ -316,7 +339,7 @@ class FilterStep(nn.Module):
         self.extra = extra_inputs(method)
         self.knobs = list(params.knob_names())
         self.settings = {k: getattr(params, k) for k in params.setting_names()}
-        self.state = state_names(method)
+        self.state = state_names(method, params.supersample_factors)
         self.impl = method_module(method)
         for k in self.knobs:
             self.register_buffer(f"knob_{k}", torch.as_tensor(getattr(params, k)).detach().float().clone())
@@ -330,7 +353,7 @@ class FilterStep(nn.Module):
 
     def image_outputs(self) -> list[str]:
         """Outputs of size (B, C, H, W) (dynamic H and W)."""
-        return ["output", *[f"next_{s}" for s in image_state(self.method)]]
+        return ["output", *[f"next_{s}" for s in image_state(self.method, self.settings["supersample_factors"])]]
 
     def forward(self, *args: Tensor):
         it = iter(args)
@@ -378,9 +401,9 @@ def zeros_state(method: str, name: str, b: int, w: int, h: int, dtype=torch.floa
     return torch.full((b,), 50.0, dtype=torch.float64)
 
 
-def state_layout(method: str, dtype: str) -> dict[str, dict]:
+def state_layout(method: str, dtype: str, supersample_factors: bool = True) -> dict[str, dict]:
     """Per state input: shape with symbolic B/H/W, dtype, meaning (metadata ``state_layout``)."""
-    img = image_state(method)
+    img = image_state(method, supersample_factors)
     out = {f"prev_{k}": {"shape": ["B", c, "H", "W"], "dtype": dtype, "meaning": m} for k, (c, m) in img.items()}
     out["prev_jitter"] = {"shape": ["B", 2], "dtype": dtype, "meaning": TAIL_STATE["jitter"][1]}
     out["prev_camera_to_world"] = {"shape": ["B", 4, 4], "dtype": "float64", "meaning": TAIL_STATE["camera_to_world"][1]}
@@ -532,7 +555,7 @@ def export_filter(method: str, out: str | Path, params=None, bake: bool = False,
         "baked": "settings always (level counts, switches, history caps: one graph per value)"
                  + ("; knobs too (--bake-params)" if bake else ""),
         "state": json.dumps({f"prev_{s}": f"next_{s}" for s in step.state} | {"prev_valid": "next_valid"}),
-        "state_layout": json.dumps(state_layout(method, dname)),
+        "state_layout": json.dumps(state_layout(method, dname, p.supersample_factors)),
         "normalisation": ("linear HDR radiance in and out; diffuse and specular demodulated by NRD's factors "
                           "lerp(0.02, 1, (1 - specular_albedo) albedo) and lerp(0.02, 1, specular_albedo "
                           "lerp(0.1, 1, roughness)) inside" if relax else

@@ -97,7 +97,8 @@ def test_gradients_reach_every_knob(method, room):
     seq = Sequence(ROOM)
     frames = tiny(room[:3], w=16, h=16, x=20, y=26, dtype=torch.float32)
     refs = [seq.reference(i).color[..., 26:42, 20:36] for i in range(3)]
-    # knob values where each one is active on a 3-frame crop: alpha_min above 1/h (it is max(alpha_min, 1/h)),
+    # knob values where each one is active on a 3-frame crop: alpha_min above 1/h (it is max(alpha_min, 1/h);
+    # factor_alpha likewise),
     # soft tests wide enough that the tolerances are not saturated, a tolerance off the clamp's kink at 0,
     # a fast history shorter than the slow one (else the clamp box always holds the slow history), and for
     # ReLAX's roughness weight, which acts only between taps of different roughness that the plane and lobe
@@ -105,9 +106,9 @@ def test_gradients_reach_every_knob(method, room):
     # the prepass taps' rotation, then exactly 0 under another rotation hash)
     settings = {"svgf": {"temperature": 8.0}, "asvgf": {"temperature": 8.0, "adaptive_levels": False},
                 "relax": {"temperature": 8.0, "fast_history_frames": 1}, "bilateral": {}}[method]
-    knobs = {"svgf": {"alpha_color": 0.6, "alpha_moments": 0.6},
-             "relax": {"lobe_angle_fraction": 0.9, "depth_threshold": 0.03},
-             "asvgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "gradient_tolerance": 0.01},
+    knobs = {"svgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "factor_alpha": 0.6},
+             "relax": {"lobe_angle_fraction": 0.9, "depth_threshold": 0.03, "factor_alpha": 0.6},
+             "asvgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "gradient_tolerance": 0.01, "factor_alpha": 0.6},
              "bilateral": {"sigma_albedo": 0.5}}[method]
     params = method_module(method).Params(**settings)
     params = dataclasses.replace(params, **{k: torch.tensor(v) for k, v in knobs.items()})

@@ -70,11 +70,9 @@ def run(d, frames):
         return d(frames)
 
 
-@pytest.mark.parametrize("method", METHODS)
-def test_constant_illumination_stays_constant(method, sequences):
-    """colour = 0.5 * (albedo [+ specular albedo]) on the real G-buffers: every output pixel is its input."""
-    seq = sequences["room_x1"]
-    d, frames = frames_of(seq, method)
+def constant_illumination_frames(d, method, frames):
+    """colour = 0.5 * (albedo [+ specular albedo]) on the real G-buffers (ReLAX: 0.5 x its own NRD factors per
+    signal), emission 0: the illumination every method filters is 0.5 everywhere."""
     cf = []
     for f in frames:
         refl = f.albedo + (f.specular_albedo if d.settings.get("specular_in_albedo") and f.specular_albedo
@@ -82,9 +80,7 @@ def test_constant_illumination_stays_constant(method, sequences):
         if method == "relax":  # ReLAX filters its own demodulated signals: make both constant
             from rtdenoise.denoise.relax.demodulate import demodulation_factors
             fd, fs = demodulation_factors(f.albedo, f.specular_albedo, f.roughness)
-            diff, spec = 0.5 * fd, 0.5 * fs
-            refl = None
-            g = dataclasses.replace(f, diffuse=diff, specular=spec, color=diff + spec)
+            g = dataclasses.replace(f, diffuse=0.5 * fd, specular=0.5 * fs, color=0.5 * (fd + fs))
         else:
             g = dataclasses.replace(f, color=0.5 * refl.clamp(1e-3, 1))
         hit = (f.depth > 0).float()
@@ -92,10 +88,44 @@ def test_constant_illumination_stays_constant(method, sequences):
         if g.emission is not None:
             g.emission = torch.zeros_like(g.emission)
         cf.append(g)
+    return cf
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_constant_illumination_stays_constant(method, sequences):
+    """Without supersampled factors (the papers' remodulation): every output pixel is its input."""
+    seq = sequences["room_x1"]
+    d, frames = frames_of(seq, method)
+    if method != "bilateral":
+        d = Denoiser(method, d.impl.Params(supersample_factors=False))
+    cf = constant_illumination_frames(d, method, frames)
     outs, _ = run(d, cf)
     for o, g in zip(outs, cf):
         rel = ((o - g.color).abs() / g.color.clamp_min(1e-3)).max()
         assert float(rel) < 1e-3, f"{method}: constant input changed by {float(rel):.2e} (relative)"
+
+
+@pytest.mark.parametrize("method", TEMPORAL)
+def test_constant_illumination_is_remodulated_with_the_supersampled_factors(method, sequences):
+    """With supersampled factors (the default): the illumination stays exactly 0.5, remodulated with the factors the
+    state carries (their average over the jittered frames), which move away from this frame's sample only where
+    the factors alias (an albedo or silhouette edge), and then towards the reference's pixel-area average."""
+    seq = sequences["room_x1"]
+    d, frames = frames_of(seq, method)
+    cf = constant_illumination_frames(d, method, frames)
+    state, moved = None, 0.0
+    with torch.no_grad():
+        for g in cf:
+            o, state = d.step(g, state)
+            acc = state.factors[:, :-1].clamp_min(1e-3)
+            groups = 2 if method == "relax" else 1  # ReLAX: diffuse + specular factor; emission (0) is not one
+            expected = 0.5 * sum(acc[:, 3 * k: 3 * k + 3] for k in range(groups))
+            hit = g.depth > 0
+            expected = torch.where(hit, expected, g.color)
+            rel = ((o - expected).abs() / expected.clamp_min(1e-3)).max()
+            assert float(rel) < 1e-4, f"{method}: output / supersampled factors off by {float(rel):.2e} (relative)"
+            moved = max(moved, float(((o - g.color).abs() / g.color.clamp_min(1e-3)).max()))
+    assert moved > 0.05, f"{method}: the factors never differed from this frame's ({moved:.2e}): not supersampled?"
 
 
 @pytest.mark.parametrize("method", TEMPORAL)

@@ -161,7 +161,7 @@ def test_dense_adaptive_atrous_equals_the_compacted_levels(conformance_dir):
     f = seq.frame(1, channels=impl.channels(seq.meta.contents, seq.channels), finite_gbuffers=False)
     p = impl.Params()
     prep = prepare(f, p.max_radiance, p.albedo_eps, need_position=True, specular_in_albedo=p.specular_in_albedo)
-    illum, moments, h, _ = temporal_accumulate(f, prep, None, p)
+    illum, moments, h, _, conf = temporal_accumulate(f, prep, None, p)
     illum, var = estimate_variance(illum, moments, h, prep.guide, p)
     counts = level_count(illum, var, prep.guide.hit, p)
     assert len(torch.unique(counts[prep.guide.hit > 0])) >= 3

@@ -99,13 +99,16 @@ def test_gradcheck_and_gradients_reach_both_knobs():
 
 
 def test_taa_after_svgf_lowers_the_error_on_a_real_render(render_sequence):
-    """A real Mitsuba render (moving camera, jittered 1-spp input, antialiased reference): TAA after SVGF."""
+    """A real Mitsuba render (moving camera, jittered 1-spp input, antialiased reference): TAA after the paper's
+    SVGF (remodulated with this frame's albedo and emission, whose aliasing TAA removes; the default SVGF
+    supersamples them itself, docs/DENOISERS.md)."""
     from rtdenoise.methods import run_method
     from rtdenoise.sequence import Sequence
 
     seq = Sequence(render_sequence("diffuse_box", frames=8, output_size=(48, 48)))
-    plain = [o for _, o, _ in run_method("svgf", seq)[0]]
-    with_taa = [o for _, o, _ in run_method("svgf", seq, taa=True)[0]]
+    paper = {"supersample_factors": False}
+    plain = [o for _, o, _ in run_method("svgf", seq, overrides=paper)[0]]
+    with_taa = [o for _, o, _ in run_method("svgf", seq, overrides=paper, taa=True)[0]]
     refs = [seq.reference(i).color for i in range(len(seq))]
     assert torch.equal(plain[0], with_taa[0])  # frame 0 has no history
     gain = [float(psnr(b, r) - psnr(a, r)) for a, b, r in zip(plain[4:], with_taa[4:], refs[4:])]

@@ -14,6 +14,7 @@ methods:
   - {name: svgf-feedback-1, method: svgf, overrides: {"sigma_l": 10.0, "feedback_level": -1, "variance_of_mean": false}}
   - {name: svgf-feedback-1-vom, method: svgf, overrides: {"sigma_l": 10.0, "feedback_level": -1, "variance_of_mean": true}}
   - {name: svgf-default, method: svgf}
+  - {name: svgf-frame-factors, method: svgf, overrides: {"supersample_factors": false}}
   - {name: svgf-levels3, method: svgf, overrides: {"levels": 3}}
   - {name: svgf-levels5, method: svgf, overrides: {"levels": 5}}
   - {name: svgf-alpha0.1, method: svgf, overrides: {"alpha_color": 0.1}}
@@ -22,8 +23,10 @@ methods:
   - {name: svgf-alpha0.4, method: svgf, overrides: {"alpha_color": 0.4}}
   - {name: svgf-alpha0.5, method: svgf, overrides: {"alpha_color": 0.5}}
   - {name: asvgf-default, method: asvgf}
+  - {name: asvgf-frame-factors, method: asvgf, overrides: {"supersample_factors": false}}
   - {name: asvgf-alpha0.2, method: asvgf, overrides: {"alpha_color": 0.2}}
   - {name: relax-nrd, method: relax, overrides: {"radius_reference_height": 0, "variance_of_mean": false}}
   - {name: relax-scaled, method: relax, overrides: {"variance_of_mean": false}}
   - {name: relax-default, method: relax}
+  - {name: relax-frame-factors, method: relax, overrides: {"supersample_factors": false}}
   - {name: relax-no-prepass-no-fix, method: relax, overrides: {"history_fix_frames": 0, "prepass_radius_diffuse": 0.0, "prepass_radius_specular": 0.0}}

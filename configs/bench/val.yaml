@@ -11,12 +11,15 @@ methods:
   - {name: noisy, method: noisy}
   - {name: bilateral, method: bilateral}
   - {name: svgf, method: svgf}
+  - {name: svgf-frame-factors, method: svgf, overrides: {supersample_factors: false}}   # the paper's remodulation
   - {name: svgf-full, method: svgf, full_pipeline: true}
   - {name: svgf-tuned, method: svgf, params: configs/tuned/svgf.yaml}
   - {name: asvgf, method: asvgf}
+  - {name: asvgf-frame-factors, method: asvgf, overrides: {supersample_factors: false}}
   - {name: asvgf-fixed5, method: asvgf, overrides: {adaptive_levels: false}}
   - {name: asvgf-tuned, method: asvgf, params: configs/tuned/asvgf.yaml}
   - {name: relax, method: relax}
+  - {name: relax-frame-factors, method: relax, overrides: {supersample_factors: false}}
   - {name: relax-full, method: relax, full_pipeline: true}   # every path: what 'only what the scene needs' saves
   - {name: relax-tuned, method: relax, params: configs/tuned/relax.yaml}
   # each followed by the engine's temporal anti-aliasing pass (rtdenoise.denoise.taa, Falcor's defaults)

@@ -8,13 +8,14 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 
 from ..common.color import luminance
-from ..common.inputs import output_size, prepare
+from ..common.inputs import output_size, prepare, with_factors
 from ..common.precision import storer
 from ..common.reproject import PrevGeometry
 from ..common.upsample import to_output_size
 from ..svgf.filter_moments import estimate_variance
 from ..svgf.modulate import modulate
 from ..svgf.reproject import temporal_accumulate
+from ..svgf.step import remodulation_factors
 from .adaptive_atrous import adaptive_atrous, level_count
 from .gradients import gradient_lambda
 from .params import ASVGFParams, ASVGFState
@@ -45,16 +46,18 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams) -> tuple[T
     if state is not None and frame.reshade is not None and state.luminance is not None:
         lam_prev = gradient_lambda(frame.reshade, state.luminance.to(prep.cdt), state.prev, params,
                                    params.max_radiance)
-    illum, moments, h, antilag = temporal_accumulate(frame, prep, state, params, lam_prev)
+    illum, moments, h, antilag, conf = temporal_accumulate(frame, prep, state, params, lam_prev)
     illum, variance = estimate_variance(illum, moments, h, prep.guide, params)
     counts = level_count(illum, variance, prep.guide.hit, params) if params.adaptive_levels else None
     filtered, feedback, stats = adaptive_atrous(illum, variance, prep.guide, params, counts, params.feedback_level)
-    out = modulate(filtered, prep, params.albedo_eps)
+    factors, factor_state = remodulation_factors(frame, prep, state, conf, params)
+    out = modulate(filtered, prep if factors is None else with_factors(prep, factors), params.albedo_eps)
     store = storer(prep.dtype)
     new_state = ASVGFState(store(feedback), store(moments), store(h),
                            PrevGeometry.of(prep.guide, frame.jitter, frame.camera, store),
+                           factors=None if factor_state is None else store(factor_state),
                            luminance=store(luminance(prep.color)),
                            antilag=None if antilag is None else antilag.detach(),
                            level_count=None if counts is None else counts)
     new_state.stats = stats
-    return to_output_size(out, output_size(frame), frame.jitter).to(prep.dtype), new_state
+    return store(to_output_size(out, output_size(frame), frame.jitter)), new_state

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import torch
@@ -61,6 +62,17 @@ def output_size(frame: Frame) -> tuple[int, int] | None:
     """(W, H) the method must return: ``frame.extras['output_size']`` (set by the runner from sequence.json)."""
     s = frame.extras.get("output_size") if frame.extras else None
     return None if s is None else (int(s[0]), int(s[1]))
+
+
+def factors_of(prep: Prepared) -> Tensor:
+    """The remodulation factors packed (B, 3 or 6, H, W): albedo factor, then emission when the scene has it."""
+    return prep.factor if prep.emission is None else torch.cat([prep.factor, prep.emission], 1)
+
+
+def with_factors(prep: Prepared, factors: Tensor) -> Prepared:
+    """``prep`` remodulating with ``factors`` (packed as :func:`factors_of`) instead of its own."""
+    return dataclasses.replace(prep, factor=factors[:, 0:3],
+                               emission=None if prep.emission is None else factors[:, 3:6])
 
 
 def remodulated(illumination: Tensor, prep: Prepared, albedo_eps: float) -> Tensor:

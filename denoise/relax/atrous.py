@@ -16,19 +16,23 @@ from .weights import geometry_weight, lobe_cos, normal_weight, roughness_weight
 
 def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor, shortcut: bool = True, of_mean: bool = False
                 ) -> Tensor:
-    """max(0, m2 - m1^2) of the moments; young pixels (h < 4, NRD's spatial variance estimation) use the 5x5
-    luminance variance of the signal instead, so their first frames are filtered hard. ``of_mean`` divides by the
-    history length h (the variance of the accumulated mean). ``shortcut=False`` always computes the 5x5 estimate
-    (same result without the host-side "any pixel young?" test: the ONNX export)."""
+    """max(0, m2 - m1^2) of the moments; young pixels (h < 4, NRD's spatial variance estimation) use the 5x5 mean
+    of the moments instead (E[m2] - E[m1]^2 over the box), boosted by max(1, 4 / (h + 1)) (NRD AtrousSmem), so
+    their first frames are filtered hard; never below the 5x5 variance of the signal's luminance. ``of_mean``
+    divides by the history length h (the variance of the accumulated mean). ``shortcut=False`` always computes the
+    5x5 estimate (same result without the host-side "any pixel young?" test: the ONNX export)."""
     m = packed[:, 6:8]
+    h = packed[:, 8:9]
     var = (m[:, 1:2] - m[:, 0:1] ** 2).clamp_min(0)
-    young = packed[:, 8:9] < 4
+    young = h < 4
     if not (shortcut and not bool(young.any())):
         lum = luminance(filtered)
         mu = box_mean(lum, 2, hit)
         sv = (box_mean(lum * lum, 2, hit) - mu * mu).clamp_min(0)
-        var = torch.where(young, torch.maximum(sv, var), var)
-    return var / packed[:, 8:9].clamp_min(1) if of_mean else var
+        bm = box_mean(m, 2, hit)
+        spatial = (bm[:, 1:2] - bm[:, 0:1] ** 2).clamp_min(0) * torch.clamp(4 / (h + 1), min=1.0)
+        var = torch.where(young, torch.maximum(torch.maximum(spatial, sv), var), var)
+    return var / h.clamp_min(1) if of_mean else var
 
 
 def relax_atrous(signal: Tensor, variance: Tensor, guide: Guide, roughness: Tensor | None, phi_l: Tensor,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import torch
@@ -85,6 +86,20 @@ def split(frame: Frame, max_radiance: float) -> Signals:
                    None if spec is None else demodulate(spec, fs, DEMOD_EPS), fd, None if spec is None else fs,
                    hd(frame.diffuse_hitdist), hd(frame.specular_hitdist) if spec is not None else None,
                    g, dtype, cdt)
+
+
+def factors_of(s: Signals) -> Tensor:
+    """The remodulation factors packed (B, 3-9, H, W): diffuse factor, [specular factor], [emission]."""
+    return torch.cat([t for t in (s.diffuse_factor, s.specular_factor, s.emission) if t is not None], 1)
+
+
+def with_factors(s: Signals, factors: Tensor) -> Signals:
+    """``s`` remodulating with ``factors`` (packed as :func:`factors_of`) instead of its own."""
+    parts = iter(factors.split(3, 1))
+    fd = next(parts)
+    fs = None if s.specular_factor is None else next(parts)
+    em = None if s.emission is None else next(parts)
+    return dataclasses.replace(s, diffuse_factor=fd, specular_factor=fs, emission=em)
 
 
 def remodulate(diffuse: Tensor, specular: Tensor | None, s: Signals) -> Tensor:

@@ -1,4 +1,6 @@
-"""ReLAX pass 3 (NRD RELAX_HistoryFix): young pixels (h <= 3) take a sparse 5x5 average, stride round(14/(1+h))."""
+"""ReLAX pass 3 (NRD RELAX_HistoryFix): young pixels (h <= 3) take a sparse 5x5 average, stride round(14/(1+h)),
+of their colour and luminance moments (NRD's IlluminationAnd2ndMoment: the a-trous's spatial variance of a young
+pixel then still sees the spread of the samples it averaged, so a firefly blurred into a blob is filtered as noise)."""
 
 from __future__ import annotations
 
@@ -13,7 +15,8 @@ from .weights import geometry_weight, lobe_cos, normal_weight
 
 
 def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, shortcut: bool = True) -> Tensor:
-    """Replace slow and fast colour of pixels with h <= history_fix_frames by a geometry-weighted sparse blur.
+    """Replace slow and fast colour and the moments of pixels with h <= history_fix_frames by a geometry-weighted
+    sparse blur.
 
     One dense pass per distinct stride (h = 1..N gives N strides), each selected where it applies: the work is
     done only for the strides that occur (a converged frame skips the pass entirely). ``shortcut=False`` computes
@@ -24,21 +27,22 @@ def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, 
     h = packed[:, 8:9]
     if n <= 0:
         return packed
-    young = h <= n + 0.5
+    base = pixel_radius(params.history_fix_stride, params, packed.shape[-2])
+    hs = h.round().clamp(1, n)
+    stride_of_pixel = torch.round(base / (1 + hs))
+    # a stride that rounds to 0 px (NRD's 14 px at 1080p, scaled to a small frame, for h >= 2 at 96 px) is no fix
+    young = (h <= n + 0.5) & (stride_of_pixel >= 1)
     if shortcut and not bool(young.any()):
         return packed
     g = guide
     r = roughness if roughness is not None else torch.ones_like(g.depth)
     cos_l = lobe_cos(r, params.lobe_angle_fraction, params.lobe_angle_slack_deg)
-    col = packed[:, 0:6]
+    col = packed[:, 0:8]  # slow and fast colour and the luminance moments (NRD blurs the 2nd moment with them)
     out = col
-    base = pixel_radius(params.history_fix_stride, params, packed.shape[-2])
-    hs = h.round().clamp(1, n)
-    stride_of_pixel = torch.round(base / (1 + hs)).clamp_min(1)
     if not shortcut:
         out = _per_pixel_stride(col, g, cos_l, stride_of_pixel, params.depth_threshold)
-        return torch.cat([torch.where(young, out, col), packed[:, 6:]], 1)
-    strides = sorted({max(1, int(round(base / (1 + k)))) for k in range(1, n + 1)})
+        return torch.cat([torch.where(young, out, col), packed[:, 8:]], 1)
+    strides = sorted({int(round(base / (1 + k))) for k in range(1, n + 1)} - {0})
     for st in strides:
         sel = young & (stride_of_pixel == st)
         if shortcut and not bool(sel.any()):
@@ -56,7 +60,7 @@ def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, 
                 num = num + w * pc.tap(dx, dy)
                 den = den + w
         out = torch.where(sel, num / den, out)
-    return torch.cat([out, packed[:, 6:]], 1)
+    return torch.cat([out, packed[:, 8:]], 1)
 
 
 def _per_pixel_stride(col: Tensor, g: Guide, cos_l: Tensor, stride: Tensor, threshold: Tensor) -> Tensor:
@@ -66,6 +70,7 @@ def _per_pixel_stride(col: Tensor, g: Guide, cos_l: Tensor, stride: Tensor, thre
     b, _, h, w = col.shape
     ys, xs = torch.meshgrid(torch.arange(h, device=col.device), torch.arange(w, device=col.device), indexing="ij")
     st = stride.long()
+    c = col.shape[1]
     packed = torch.cat([col, g.position, g.normal, g.hit], 1)
     num, den = col, torch.ones_like(g.hit)
     for j in range(-2, 3):
@@ -75,8 +80,9 @@ def _per_pixel_stride(col: Tensor, g: Guide, cos_l: Tensor, stride: Tensor, thre
             qx, qy = xs + i * st, ys + j * st
             on = ((qx >= 0) & (qx < w) & (qy >= 0) & (qy < h)).to(col.dtype)
             v = _gather(packed, qy.clamp(0, h - 1) * w + qx.clamp(0, w - 1))
-            wq = (v[:, 12:13] * on * g.hit * geometry_weight(g.position, g.normal, g.depth, v[:, 6:9], threshold)
-                  * normal_weight(g.normal, v[:, 9:12], cos_l))
-            num = num + wq * v[:, 0:6]
+            wq = (v[:, c + 6:c + 7] * on * g.hit
+                  * geometry_weight(g.position, g.normal, g.depth, v[:, c:c + 3], threshold)
+                  * normal_weight(g.normal, v[:, c + 3:c + 6], cos_l))
+            num = num + wq * v[:, 0:c]
             den = den + wq
     return num / den

@@ -25,6 +25,11 @@ class RelaxParams(ParamsBase):
                                    "NRD depthThreshold 0.003")
     clamp_sigma_scale: Tensor = knob(2.0, 0.5, 10.0, "history clamp box = mean +- scale * sigma of the fast history",
                                      "NRD historyClampingColorBoxSigmaScale 2")
+    factor_alpha: Tensor = knob(0.1, 0.01, 1.0, "minimum blend weight of this frame's demodulation factors and "
+                                "emission into their supersampled history", "this project: Falcor TAA alpha 0.1 "
+                                "(denoise/common/remodulation.py)")
+    factor_box_sigma: Tensor = knob(1.0, 0.0, 15.0, "that history is clamped to mean +- this x std of the current 3x3 "
+                                    "factors", "this project: Falcor TAA colour box 1.0")
     min_hit_distance_weight: float = setting(0.1, "floor of the hit-distance factor of the pre-pass radius (sets "
                                              "tap positions: not differentiable)", "NRD minHitDistanceWeight 0.1",
                                              (0.0, 1.0))
@@ -35,7 +40,7 @@ class RelaxParams(ParamsBase):
     max_accumulated_frames_specular: int = setting(30, "slow history cap", "NRD 30", (1, 255))
     fast_history_frames: int = setting(6, "fast history cap (the clamp box source)", "NRD 6", (1, 255))
     history_fix_frames: int = setting(3, "history fix applies while h <= this", "NRD historyFixFrameNum 3", (0, 16))
-    history_fix_stride: float = setting(14.0, "history fix tap stride = round(stride / (1 + h)) px",
+    history_fix_stride: float = setting(14.0, "history fix tap stride = round(stride / (1 + h)) px (0 px: no fix)",
                                         "NRD 14", (1.0, 64.0))
     prepass_radius_diffuse: float = setting(30.0, "pre-pass blur radius, px (scaled by hit distance / frustum)",
                                             "NRD diffusePrepassBlurRadius 30", (0.0, 100.0))
@@ -50,6 +55,9 @@ class RelaxParams(ParamsBase):
                                    "NRD")
     lobe_angle_slack_deg: float = setting(0.15, "extra degrees added to the lobe half-angle (mirrors keep 1 px)",
                                           "NRD specularLobeAngleSlack 0.15", (0.0, 90.0))
+    supersample_factors: bool = setting(True, "remodulate with the factors and emission accumulated over frames "
+                                        "(their pixel-area average under jitter) instead of this frame's sample",
+                                        "this project (NRD: this frame's, set false)")
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
     radius_reference_height: int = setting(1080, "NRD's pixel radii (pre-pass radii, history-fix stride) are meant for "
@@ -70,6 +78,9 @@ class RelaxState:
     diffuse: Tensor
     specular: Tensor | None  # None when the scene has no specular signal
     prev: PrevGeometry
+    # (B, 4-10, H, W) supersampled remodulation factors: diffuse factor, specular factor (when the scene has
+    # specular), emission (when it has emission), their frame count; None when supersample_factors is off
+    factors: Tensor | None = None
 
 
 def pixel_radius(value: float, params, height: int) -> float:

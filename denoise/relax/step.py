@@ -9,11 +9,12 @@ from rtdenoise.frame import Frame
 
 from ..common.inputs import output_size
 from ..common.precision import storer
+from ..common.remodulation import supersample_factors
 from ..common.reproject import PrevGeometry
 from ..common.upsample import to_output_size
 from .anti_firefly import anti_firefly
 from .atrous import relax_atrous, variance_of
-from .demodulate import Signals, remodulate, split
+from .demodulate import Signals, factors_of, remodulate, split, with_factors
 from .history_clamp import history_clamp
 from .history_fix import history_fix
 from .params import RelaxParams, RelaxState, pixel_radius
@@ -52,7 +53,7 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams) -> tuple[T
     s = split(frame, params.max_radiance)
     diff, spec = prepass_signals(frame, s, params)
     d_pack, s_pack = temporal(frame, s, diff, spec, state, params)
-    return finish(frame, s, d_pack, s_pack, params)
+    return finish(frame, s, d_pack, s_pack, params, prev_factors=None if state is None else state.factors)
 
 
 def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tensor, Tensor | None]:
@@ -71,8 +72,11 @@ def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tens
 
 
 def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, params: RelaxParams,
-           shortcut: bool = True) -> tuple[Tensor, RelaxState]:
+           shortcut: bool = True, prev_factors: Tensor | None = None) -> tuple[Tensor, RelaxState]:
     """Everything after the temporal pass: history fix, clamp, anti-firefly, a-trous, remodulation, new state.
+
+    ``prev_factors``: the previous state's supersampled factors (None: start them afresh). They follow the diffuse
+    history's reprojection (the factors are surface quantities, carried by surface motion).
 
     ``shortcut=False`` skips none of the passes on host-side "no young pixel" tests (same result, branch-free:
     the ONNX export, :mod:`rtdenoise.export.onnx_filters`)."""
@@ -92,9 +96,16 @@ def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, para
         outs.append((pack, relax_atrous(sig, var, g, g.roughness, phi, params, specular)))
     (d_pack, d_out), spec_res = outs[0], outs[1]
     s_out = None if spec_res is None else spec_res[1]
-    out = remodulate(d_out, s_out, s)
+    factors = factor_state = None
+    if params.supersample_factors:
+        # the reprojection confidence, from the diffuse history length: h = conf (h_prev + 1) + (1 - conf), h_prev >= 1
+        valid = (d_pack[:, 8:9] - 1).clamp(0, 1)
+        factors, factor_state = supersample_factors(factors_of(s), prev_factors, frame.motion, valid, g.hit,
+                                                    params.factor_alpha, params.factor_box_sigma)
+    out = remodulate(d_out, s_out, s if factors is None else with_factors(s, factors))
     store = storer(s.dtype)
     # the history fed back is the clamped temporal result, not the a-trous output (NRD)
     new_state = RelaxState(store(d_pack), None if spec_res is None else store(spec_res[0]),
-                           PrevGeometry.of(g, frame.jitter, frame.camera, store))
-    return to_output_size(out, output_size(frame), frame.jitter).to(s.dtype), new_state
+                           PrevGeometry.of(g, frame.jitter, frame.camera, store),
+                           None if factor_state is None else store(factor_state))
+    return store(to_output_size(out, output_size(frame), frame.jitter)), new_state

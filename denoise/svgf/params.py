@@ -27,6 +27,12 @@ class SVGFParams(ParamsBase):
                                    "Falcor 10")
     normal_tolerance: Tensor = knob(16.0, 0.5, 100.0, "reprojection normal test |dn| / (fwidth n + 0.01) < tol",
                                     "Falcor 16")
+    factor_alpha: Tensor = knob(0.1, 0.01, 1.0, "minimum blend weight of this frame's albedo/emission into their "
+                                "supersampled history (lower: smoother edges, more lag)",
+                                "this project: Falcor TAA alpha 0.1 (denoise/common/remodulation.py)")
+    factor_box_sigma: Tensor = knob(1.0, 0.0, 15.0, "that history is clamped to mean +- this x std of the current 3x3 "
+                                    "factors (lower: less ghosting, more aliasing)",
+                                    "this project: Falcor TAA colour box 1.0")
     symmetric_luminance_weight: bool = setting(True, "luminance weight uses the mean variance of centre and tap "
                                                "(energy-preserving) instead of the centre's",
                                                "this project (paper/Falcor: centre only, set false)")
@@ -39,6 +45,10 @@ class SVGFParams(ParamsBase):
                                      "the integrated colour: x max(1/h, alpha/(2-alpha)) (tightens as history "
                                      "grows)", "this project (paper/Falcor: per-sample variance, set false; "
                                      "docs/DENOISERS.md 'SVGF defaults')")
+    supersample_factors: bool = setting(True, "remodulate with the albedo/emission accumulated over frames (their "
+                                        "pixel-area average under jitter) instead of this frame's sample",
+                                        "this project (paper/Falcor: this frame's, set false; "
+                                        "denoise/common/remodulation.py)")
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))
@@ -64,3 +74,6 @@ class SVGFState:
     moments: Tensor  # (B, 2, H, W) temporally integrated (L, L^2) of the new samples' luminance
     history: Tensor  # (B, 1, H, W) history length h
     prev: PrevGeometry
+    # (B, 7 or 4, H, W) supersampled remodulation factors: albedo factor 0:3, emission 3:6 when the scene has it,
+    # then their frame count (denoise/common/remodulation.py); None when supersample_factors is off
+    factors: Tensor | None = None

@@ -37,7 +37,7 @@ def reproject_history(frame: Frame, prep: Prepared, state, params, extra: Tensor
 
 
 def temporal_accumulate(frame: Frame, prep: Prepared, state, params, antilag_prev: Tensor | None = None
-                        ) -> tuple[Tensor, Tensor, Tensor, Tensor | None]:
+                        ) -> tuple[Tensor, Tensor, Tensor, Tensor | None, Tensor]:
     """Exponential moving average of illumination and moments with SVGF's history-length schedule.
 
     h = min(max_history, h_prev + 1), 1 after a reset; alpha = max(alpha_min, 1 / h) for colour (alpha_min 0.05)
@@ -46,12 +46,13 @@ def temporal_accumulate(frame: Frame, prep: Prepared, state, params, antilag_pre
     to h_prev (1 - lambda)^10 and raises alpha to (1 - lambda) alpha + lambda (Q2RTX asvgf_temporal).
 
     Returns: (integrated illumination (B, 3, H, W), moments (B, 2, H, W), history length (B, 1, H, W),
-    lambda at this frame's pixels (B, 1, H, W) or None).
+    lambda at this frame's pixels (B, 1, H, W) or None, reprojection confidence (B, 1, H, W): 0 on the first
+    frame).
     """
     cur_m = sample_moments(prep.illumination)
     one = torch.ones_like(prep.illumination[:, :1])
     if state is None:  # first frame: no temporal work at all
-        return prep.illumination, cur_m, one, None
+        return prep.illumination, cur_m, one, None, torch.zeros_like(one)
     hist, conf = reproject_history(frame, prep, state, params, antilag_prev)
     h_prev = hist[:, 5:6].clamp_min(0)
     antilag = None
@@ -67,4 +68,4 @@ def temporal_accumulate(frame: Frame, prep: Prepared, state, params, antilag_pre
     # where conf = 0, h = 1 and alpha = 1: the history (zeroed by reproject) is not mixed in at all
     illum = lerp(hist[:, 0:3], prep.illumination, a_c)
     moments = lerp(hist[:, 3:5], cur_m, a_m)
-    return illum, moments, h, antilag
+    return illum, moments, h, antilag, conf

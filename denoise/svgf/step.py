@@ -6,8 +6,9 @@ from torch import Tensor
 
 from rtdenoise.frame import Frame
 
-from ..common.inputs import output_size, prepare
+from ..common.inputs import Prepared, factors_of, output_size, prepare, with_factors
 from ..common.precision import storer
+from ..common.remodulation import supersample_factors
 from ..common.reproject import PrevGeometry
 from ..common.upsample import to_output_size
 from .atrous import atrous
@@ -39,11 +40,23 @@ def step(frame: Frame, state: SVGFState | None, params: SVGFParams) -> tuple[Ten
     """
     prep = prepare(frame, params.max_radiance, params.albedo_eps, need_position=frame.camera is not None,
                    specular_in_albedo=params.specular_in_albedo)
-    illum, moments, h, _ = temporal_accumulate(frame, prep, state, params)
+    illum, moments, h, _, conf = temporal_accumulate(frame, prep, state, params)
     illum, variance = estimate_variance(illum, moments, h, prep.guide, params)
     filtered, feedback = atrous(illum, variance, prep.guide, params, params.levels, params.feedback_level)
-    out = modulate(filtered, prep, params.albedo_eps)
+    factors, factor_state = remodulation_factors(frame, prep, state, conf, params)
+    out = modulate(filtered, prep if factors is None else with_factors(prep, factors), params.albedo_eps)
     store = storer(prep.dtype)
     new_state = SVGFState(store(feedback), store(moments), store(h),
-                          PrevGeometry.of(prep.guide, frame.jitter, frame.camera, store))
-    return to_output_size(out, output_size(frame), frame.jitter).to(prep.dtype), new_state
+                          PrevGeometry.of(prep.guide, frame.jitter, frame.camera, store),
+                          None if factor_state is None else store(factor_state))
+    return store(to_output_size(out, output_size(frame), frame.jitter)), new_state
+
+
+def remodulation_factors(frame: Frame, prep: Prepared, state, conf: Tensor, params
+                         ) -> tuple[Tensor | None, Tensor | None]:
+    """(albedo/emission to remodulate with, their new state), supersampled over frames; (None, None) without
+    ``supersample_factors`` (this frame's, the paper's form). Shared with A-SVGF."""
+    if not params.supersample_factors:
+        return None, None
+    return supersample_factors(factors_of(prep), None if state is None else state.factors, frame.motion, conf,
+                               prep.guide.hit, params.factor_alpha, params.factor_box_sigma)

@@ -1,0 +1,64 @@
+"""Supersampled remodulation factors: the albedo (and emission) a filter multiplies back in, averaged over frames.
+
+Why: the 1-spp inputs are jittered, and the references are pixel-area averages. A pixel on an albedo edge (a
+checker, a texture, a silhouette) or on an emitter's rim sees one side or the other from frame to frame. The
+filters demodulate, denoise the smooth illumination, and remodulate with the factor of *this* frame's sample: the
+output keeps that aliasing whatever the filter does (on the val diffuse box 60 % of SVGF's squared error sat within
+2 px of the ceiling light; on the disocclusion family's checker wall SVGF scored 18.2 dB). A temporal filter
+already follows each surface over frames; here it also accumulates the factors themselves, so they converge to the
+pixel's footprint average, as the history of the illumination converges to its mean:
+
+    prev     = bilinear read of the previous accumulated factors at  pixel centre + motion  (off screen: none)
+    prev     = clamp(prev, mean +- box_sigma * std of the current 3x3 factors)   (the current pixel always inside)
+    n        = valid * (n_prev + 1) + (1 - valid)   frames accumulated; valid: the filter's reprojection confidence
+    alpha    = max(factor_alpha, 1 / n)
+    factors  = lerp(prev, current, alpha)
+
+The count n is the factors' own (the last channel of their state), not the filter's history length: A-SVGF
+shrinks its history when the lighting changes, which says nothing about the albedo.
+
+It is TAA (Falcor's alpha 0.1 and colour-box sigma 1) applied to the noise-free factors only, before the
+remodulation: the clamp stops ghosts at disocclusions and lets an emitter that switches off go dark at once (its
+3x3 box holds only zeros). Static factors are a fixed point, so constant inputs and an exact reference stay as they
+are. Not in the SVGF paper, Falcor or NRD, which remodulate with the current frame and leave the aliasing to a TAA
+or DLSS pass that follows (rtdenoise.denoise.taa); ``supersample_factors: false`` gives their form.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import Tensor
+
+from rtdenoise.resample import warp_previous_output
+
+from .taps import box_clamp
+
+
+MAX_COUNT = 1024.0  # the count only sets alpha = 1 / n until 1 / n < factor_alpha: any cap above 1 / 0.01 is exact
+
+
+def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
+                        hit: Tensor, alpha, box_sigma) -> tuple[Tensor, Tensor]:
+    """Accumulate ``factors`` (B, C, H, W) over frames (module docstring).
+
+    ``previous``: the last call's state (B, C + 1, H, W), or None (first frame, or the scene's channels changed);
+    ``motion`` (B, 2, H, W) input pixels, previous minus current position (None: a static view); ``valid``
+    (B, 1, H, W) in [0, 1] the filter's reprojection confidence this frame; ``hit`` (B, 1, H, W) 1 on surfaces
+    (the box statistics use surface pixels only: background factors are placeholders).
+
+    Returns (factors to remodulate with (B, C, H, W), new state (B, C + 1, H, W): factors and count).
+    """
+    one = torch.ones_like(factors[:, :1])
+    if previous is None or previous.shape[1] != factors.shape[1] + 1:
+        return factors, torch.cat([factors, one], 1)
+    if motion is None:
+        m = torch.zeros_like(factors[:, :2])
+    else:
+        m = torch.nan_to_num(motion.to(factors.dtype), nan=0.0, posinf=0.0, neginf=0.0).clamp(-1e4, 1e4)
+    warped, on = warp_previous_output(previous.to(factors.dtype), m, 1.0, mode="bilinear")
+    keep = valid * on * hit  # off screen, rejected by the filter's reprojection, or background: start afresh
+    n = keep * (warped[:, -1:].clamp(0, MAX_COUNT - 1) + 1) + (1 - keep)
+    prev = box_clamp(warped[:, :-1], factors, 1, box_sigma, hit)
+    a = torch.maximum(1 / n, alpha * torch.ones_like(n))  # alpha: a float or a 0-dim tensor (an ONNX input)
+    out = prev + a * (factors - prev)
+    return out, torch.cat([out, n], 1)
