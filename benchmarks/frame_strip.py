@@ -4,7 +4,9 @@
         --method asvgf --method neural:models/checkpoints/default_x1.pt --method asvgf+taa \
         --out docs/img/models/light_switch_x1_frames_7_8_15.png
 
-A method is NAME[+taa][:MODEL]; every method runs over the whole sequence (the temporal ones need the frames before).
+A method is NAME[+taa][:MODEL][@KEY=VALUE,...] (classical parameter overrides, values in YAML, e.g.
+``svgf@supersample_factors=false``); every method runs over the whole sequence (the temporal ones need the frames
+before).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+import yaml
 from PIL import Image, ImageDraw
 
 from rtdenoise.methods import run_method
@@ -31,7 +34,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sequence", type=Path)
     ap.add_argument("--frames", type=int, nargs="+", required=True)
-    ap.add_argument("--method", action="append", required=True, help="NAME[+taa][:MODEL]")
+    ap.add_argument("--method", action="append", required=True, help="NAME[+taa][:MODEL][@KEY=VALUE,...]")
     ap.add_argument("--zoom", type=int, default=2)
     ap.add_argument("--out", type=Path, required=True)
     a = ap.parse_args()
@@ -40,10 +43,14 @@ def main() -> None:
     refs = {i: seq.reference(i).color for i in a.frames}
     columns = [("reference", {i: refs[i] for i in a.frames})]
     for spec in a.method:
+        spec, _, over = spec.partition("@")
+        overrides = {k: yaml.safe_load(v) for k, v in (kv.split("=", 1) for kv in over.split(",") if kv)}
         name, _, model = spec.partition(":")
         base, taa = (name[:-4], True) if name.endswith("+taa") else (name, False)
-        it, _ = run_method(base, seq, model=model or None, taa=taa)
+        it, _ = run_method(base, seq, model=model or None, taa=taa, overrides=overrides or None)
         tag = "" if not model else Path(model).stem if Path(model).stem != "model" else Path(model).parent.name
+        if over:
+            tag = (tag + " " if tag else "") + over
         columns.append((name + (f" ({tag})" if tag else ""),
                         {i: o for i, o, _ in it if i in a.frames}))
     h, w = refs[a.frames[0]].shape[-2:]

@@ -9,7 +9,7 @@ already follows each surface over frames; here it also accumulates the factors t
 pixel's footprint average, as the history of the illumination converges to its mean:
 
     prev     = bilinear read of the previous accumulated factors at  pixel centre + motion  (off screen: none)
-    prev     = clamp(prev, mean +- box_sigma * std of the current 3x3 factors)   (the current pixel always inside)
+    prev     = clamp(prev, mean +- box_sigma * std of the current 3x3 factors)   (YCoCg; the current pixel inside)
     n        = valid * (n_prev + 1) + (1 - valid)   frames accumulated; valid: the filter's reprojection confidence
     alpha    = max(factor_alpha, 1 / n)
     factors  = lerp(prev, current, alpha)
@@ -31,7 +31,17 @@ from torch import Tensor
 
 from rtdenoise.resample import warp_previous_output
 
+from .color import rgb_to_ycocg, ycocg_to_rgb
 from .taps import box_clamp
+
+
+def _ycocg(x: Tensor) -> Tensor:
+    """Each RGB triple of a packed (B, 3k, H, W) tensor in YCoCg (and back with :func:`_rgb`)."""
+    return torch.cat([rgb_to_ycocg(t) for t in x.split(3, 1)], 1)
+
+
+def _rgb(x: Tensor) -> Tensor:
+    return torch.cat([ycocg_to_rgb(t) for t in x.split(3, 1)], 1)
 
 
 MAX_COUNT = 1024.0  # the count only sets alpha = 1 / n until 1 / n < factor_alpha: any cap above 1 / 0.01 is exact
@@ -58,7 +68,9 @@ def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor
     warped, on = warp_previous_output(previous.to(factors.dtype), m, 1.0, mode="bilinear")
     keep = valid * on * hit  # off screen, rejected by the filter's reprojection, or background: start afresh
     n = keep * (warped[:, -1:].clamp(0, MAX_COUNT - 1) + 1) + (1 - keep)
-    prev = box_clamp(warped[:, :-1], factors, 1, box_sigma, hit)
+    # the box in YCoCg (TAA's space): a grey checker's chroma box is tight, so a red object's albedo that slid
+    # off it is clamped away although each RGB channel of it lies inside the checker's wide RGB box
+    prev = _rgb(box_clamp(_ycocg(warped[:, :-1]), _ycocg(factors), 1, box_sigma, hit))
     a = torch.maximum(1 / n, alpha * torch.ones_like(n))  # alpha: a float or a 0-dim tensor (an ONNX input)
     out = prev + a * (factors - prev)
     return out, torch.cat([out, n], 1)
