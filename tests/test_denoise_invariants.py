@@ -134,16 +134,13 @@ def test_exact_reference_input_is_left_nearly_unchanged(method, sequences):
     the history is long, the output is the input above 45 dB.
 
     The first frames are blurred by design (one frame cannot tell signal from noise: SVGF's 7x7 spatial variance,
-    ReLAX's history fix), and the steady state must forget them. Not tested at steady state: the cross-bilateral
-    filter (spatial only, it blurs lighting at its kernel size: 31.6 dB) and ReLAX's pre-pass, which NRD applies
-    with no luminance weight (36 dB with it at the default, height-scaled radii; 26 dB unscaled); ReLAX
-    runs here with ``prepass_radius_* = 0``.
+    ReLAX's history fix), and the steady state must forget them. Every method at its defaults. Not met, so not
+    tested: the cross-bilateral filter (spatial only, it blurs lighting at its kernel size: 31.6 dB) and ReLAX
+    with NRD's pre-pass turned on (off by default; it has no luminance weight and blurs clean input every frame:
+    36 dB at 30 / 50 px height-scaled, 26 dB unscaled).
     """
     seq = sequences["room_x1"]
     d, frames = frames_of(seq, method)
-    if method == "relax":
-        from rtdenoise.denoise.relax import Params
-        d = Denoiser("relax", Params(prepass_radius_diffuse=0.0, prepass_radius_specular=0.0))
     ref = seq.reference(0, channels=("color", "diffuse", "specular"))
     f0 = dataclasses.replace(frames[0], color=ref.color, motion=torch.zeros_like(frames[0].motion),
                              diffuse=None if frames[0].diffuse is None else ref.diffuse,

@@ -122,11 +122,12 @@ def test_filter_onnx_matches_torch_over_8_frames_at_two_resolutions(method, expo
 
 @pytest.mark.slow
 def test_relax_onnx_with_unscaled_nrd_radii_matches_torch(exported, render_sequence, conformance_dir):
-    """radius_reference_height 0: NRD's pre-pass radii (30 / 50 px) and history-fix strides (7, 5, 4 px) at every
-    size, so at these sizes the rounded pre-pass taps and the per-pixel strides really move (the default scales
-    them by H / 1080, below a pixel here). Two resolutions from one file."""
-    p = resolve_params("relax").replace(radius_reference_height=0)
-    path = exported("relax", radius_reference_height=0)
+    """radius_reference_height 0 with NRD's pre-pass radii (30 / 50 px; the default has the pre-pass off) and
+    history-fix strides (7, 5, 4 px) at every size, so at these sizes the rounded pre-pass taps and the per-pixel
+    strides really move (the default scales them by H / 1080, below a pixel here). Two resolutions from one file."""
+    nrd = dict(radius_reference_height=0, prepass_radius_diffuse=30.0, prepass_radius_specular=50.0)
+    p = resolve_params("relax").replace(**nrd)
+    path = exported("relax", **nrd)
     for seq in (conformance_dir / "room_x1",
                 render_sequence("smoke", frames=8, output_size=RENDER_SIZES[1], scale=1, reshade=True)):
         errs = parity("relax", path, seq, params=p)

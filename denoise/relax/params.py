@@ -42,10 +42,11 @@ class RelaxParams(ParamsBase):
     history_fix_frames: int = setting(3, "history fix applies while h <= this", "NRD historyFixFrameNum 3", (0, 16))
     history_fix_stride: float = setting(14.0, "history fix tap stride = round(stride / (1 + h)) px (0 px: no fix)",
                                         "NRD 14", (1.0, 64.0))
-    prepass_radius_diffuse: float = setting(30.0, "pre-pass blur radius, px (scaled by hit distance / frustum)",
-                                            "NRD diffusePrepassBlurRadius 30", (0.0, 100.0))
-    prepass_radius_specular: float = setting(50.0, "pre-pass blur radius, px", "NRD specularPrepassBlurRadius 50",
-                                             (0.0, 100.0))
+    prepass_radius_diffuse: float = setting(0.0, "pre-pass blur radius, px (scaled by hit distance / frustum); 0: off",
+                                            "this project 0 (NRD diffusePrepassBlurRadius 30; docs/DENOISERS.md "
+                                            "'ReLAX defaults')", (0.0, 100.0))
+    prepass_radius_specular: float = setting(0.0, "pre-pass blur radius, px; 0: off", "this project 0 (NRD "
+                                             "specularPrepassBlurRadius 50)", (0.0, 100.0))
     atrous_iterations: int = setting(5, "a-trous levels (3x3 taps at step 2^i)", "NRD atrousIterationNum 5", (0, 8))
     symmetric_luminance_weight: bool = setting(True, "luminance weight uses the mean variance of centre and tap "
                                                "(energy-preserving)", "this project (NRD: centre only, set false)")
