@@ -29,7 +29,7 @@ class RelaxParams(ParamsBase):
                                 "emission into their supersampled history", "this project: Falcor TAA alpha 0.1 "
                                 "(denoise/common/remodulation.py)")
     factor_box_sigma: Tensor = knob(1.0, 0.0, 15.0, "that history is clamped to mean +- this x std of the current 3x3 "
-                                    "factors", "this project: Falcor TAA colour box 1.0")
+                                    "YCoCg factors", "this project: Falcor TAA colour box 1.0")
     min_hit_distance_weight: float = setting(0.1, "floor of the hit-distance factor of the pre-pass radius (sets "
                                              "tap positions: not differentiable)", "NRD minHitDistanceWeight 0.1",
                                              (0.0, 1.0))

@@ -98,7 +98,7 @@ def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, para
     s_out = None if spec_res is None else spec_res[1]
     factors = factor_state = None
     if params.supersample_factors:
-        # the reprojection confidence, from the diffuse history length: h = conf (h_prev + 1) + (1 - conf), h_prev >= 1
+        # the reprojection confidence from the diffuse history length: h = conf (h_prev + 1) + (1 - conf), h_prev >= 1
         valid = (d_pack[:, 8:9] - 1).clamp(0, 1)
         factors, factor_state = supersample_factors(factors_of(s), prev_factors, frame.motion, valid, g.hit,
                                                     params.factor_alpha, params.factor_box_sigma)

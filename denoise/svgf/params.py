@@ -31,7 +31,7 @@ class SVGFParams(ParamsBase):
                                 "supersampled history (lower: smoother edges, more lag)",
                                 "this project: Falcor TAA alpha 0.1 (denoise/common/remodulation.py)")
     factor_box_sigma: Tensor = knob(1.0, 0.0, 15.0, "that history is clamped to mean +- this x std of the current 3x3 "
-                                    "factors (lower: less ghosting, more aliasing)",
+                                    "YCoCg factors (lower: less ghosting, more aliasing)",
                                     "this project: Falcor TAA colour box 1.0")
     symmetric_luminance_weight: bool = setting(True, "luminance weight uses the mean variance of centre and tap "
                                                "(energy-preserving) instead of the centre's",
