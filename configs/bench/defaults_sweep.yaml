@@ -25,9 +25,11 @@ methods:
   - {name: asvgf-default, method: asvgf}
   - {name: asvgf-frame-factors, method: asvgf, overrides: {"supersample_factors": false}}
   - {name: asvgf-alpha0.2, method: asvgf, overrides: {"alpha_color": 0.2}}
-  - {name: relax-nrd, method: relax, overrides: {"radius_reference_height": 0, "variance_of_mean": false, "prepass_radius_diffuse": 30.0, "prepass_radius_specular": 50.0}}
-  - {name: relax-scaled, method: relax, overrides: {"variance_of_mean": false, "prepass_radius_diffuse": 30.0, "prepass_radius_specular": 50.0}}
+  - {name: relax-nrd, method: relax, overrides: {"radius_reference_height": 0, "variance_of_mean": false, "prepass_radius_diffuse": 30.0, "prepass_radius_specular": 50.0, "young_spatial_frames": 0}}
+  - {name: relax-scaled, method: relax, overrides: {"variance_of_mean": false, "prepass_radius_diffuse": 30.0, "prepass_radius_specular": 50.0, "young_spatial_frames": 0}}
   - {name: relax-default, method: relax}
-  - {name: relax-prepass-nrd, method: relax, overrides: {"prepass_radius_diffuse": 30.0, "prepass_radius_specular": 50.0}}
+  - {name: relax-young-off, method: relax, overrides: {"young_spatial_frames": 0}}
+  - {name: relax-young-nrd, method: relax, overrides: {"young_spatial_frames": 3}}
+  - {name: relax-prepass-nrd, method: relax, overrides: {"prepass_radius_diffuse": 30.0, "prepass_radius_specular": 50.0, "young_spatial_frames": 0}}
   - {name: relax-frame-factors, method: relax, overrides: {"supersample_factors": false}}
-  - {name: relax-no-prepass-no-fix, method: relax, overrides: {"history_fix_frames": 0, "prepass_radius_diffuse": 0.0, "prepass_radius_specular": 0.0}}
+  - {name: relax-no-prepass-no-fix, method: relax, overrides: {"history_fix_frames": 0, "prepass_radius_diffuse": 0.0, "prepass_radius_specular": 0.0, "young_spatial_frames": 0}}

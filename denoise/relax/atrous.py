@@ -9,7 +9,7 @@ from torch import Tensor
 from ..common.atrous import GAUSS3_NRD, Views, atrous_level
 from ..common.color import luminance
 from ..common.gbuffer import Guide
-from ..common.taps import box_mean
+from ..common.taps import Padded, box_mean
 from ..common.weights import luminance_exponent
 from .weights import geometry_weight, lobe_cos, normal_weight, roughness_weight
 
@@ -33,6 +33,30 @@ def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor, shortcut: bool = 
         spatial = (bm[:, 1:2] - bm[:, 0:1] ** 2).clamp_min(0) * torch.clamp(4 / (h + 1), min=1.0)
         var = torch.where(young, torch.maximum(torch.maximum(spatial, sv), var), var)
     return var / h.clamp_min(1) if of_mean else var
+
+
+def young_spatial_mean(signal: Tensor, packed: Tensor, guide: Guide, params, shortcut: bool = True) -> Tensor:
+    """Pixels with h <= ``young_spatial_frames`` take the 5x5 mean of their neighbours with the diffuse lobe's
+    normal weight and the plane-distance weight, for the specular signal too (NRD AtrousSmem's spatial variance
+    branch, h < 4 there, filters the illumination it estimates the variance from; NRD's depth weight there is 1, a
+    TODO in its code, so a silhouette would mix: the plane-distance weight keeps it from it). A roughness-0 pixel's
+    own lobe admits no other normal, so without this its first frame is not spatially filtered at all."""
+    young = packed[:, 8:9] <= int(params.young_spatial_frames) + 0.5
+    if shortcut and not bool(young.any()):
+        return signal
+    g = guide
+    cos_d = lobe_cos(torch.ones_like(g.depth), params.lobe_angle_fraction, params.lobe_angle_slack_deg)
+    ps, px, pn, ph = Padded(signal, 2), Padded(g.position, 2), Padded(g.normal, 2), Padded(g.hit, 2)
+    num, den = signal, torch.ones_like(g.depth)
+    for j in range(-2, 3):
+        for i in range(-2, 3):
+            if i == 0 and j == 0:
+                continue
+            w = (ph.tap(i, j) * g.hit * normal_weight(g.normal, pn.tap(i, j), cos_d)
+                 * geometry_weight(g.position, g.normal, g.depth, px.tap(i, j), params.depth_threshold))
+            num = num + w * ps.tap(i, j)
+            den = den + w
+    return torch.where(young, num / den, signal)
 
 
 def relax_atrous(signal: Tensor, variance: Tensor, guide: Guide, roughness: Tensor | None, phi_l: Tensor,

@@ -50,6 +50,10 @@ class RelaxParams(ParamsBase):
     atrous_iterations: int = setting(5, "a-trous levels (3x3 taps at step 2^i)", "NRD atrousIterationNum 5", (0, 8))
     symmetric_luminance_weight: bool = setting(True, "luminance weight uses the mean variance of centre and tap "
                                                "(energy-preserving)", "this project (NRD: centre only, set false)")
+    young_spatial_frames: int = setting(1, "pixels with h <= this first take the 5x5 mean of their neighbours "
+                                        "(diffuse-lobe normal weight and plane distance, specular too; 0: off)",
+                                        "this project 1 (NRD AtrousSmem: h < 4, no depth weight; docs/DENOISERS.md "
+                                        "'ReLAX defaults')", (0, 16))
     anti_firefly: bool = setting(False, "replace a centre above its 3x3 neighbourhood max by that max",
                                  "NRD enableAntiFirefly false")
     virtual_motion: bool = setting(True, "specular: blend surface and virtual motion by the GGX dominant factor",

@@ -13,7 +13,7 @@ from ..common.remodulation import supersample_factors
 from ..common.reproject import PrevGeometry
 from ..common.upsample import to_output_size
 from .anti_firefly import anti_firefly
-from .atrous import relax_atrous, variance_of
+from .atrous import relax_atrous, variance_of, young_spatial_mean
 from .demodulate import Signals, factors_of, remodulate, split, with_factors
 from .history_clamp import history_clamp
 from .history_fix import history_fix
@@ -93,6 +93,8 @@ def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, para
         if params.anti_firefly:
             sig = anti_firefly(sig, g.hit)
         var = variance_of(pack, sig, g.hit, shortcut, params.variance_of_mean)
+        if params.young_spatial_frames > 0:
+            sig = young_spatial_mean(sig, pack, g, params, shortcut)
         outs.append((pack, relax_atrous(sig, var, g, g.roughness, phi, params, specular)))
     (d_pack, d_out), spec_res = outs[0], outs[1]
     s_out = None if spec_res is None else spec_res[1]
