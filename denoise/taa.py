@@ -32,7 +32,7 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor
 
-from rtdenoise.resample import warp_previous_output
+from rtdenoise.resample import finite_motion, warp_previous_output
 
 from .common.color import luminance, rgb_to_ycocg, ycocg_to_rgb
 from .common.params import ParamsBase, knob
@@ -68,7 +68,7 @@ def _untonemap(t: Tensor) -> Tensor:
 def motion_at(motion: Tensor, size: tuple[int, int]) -> tuple[Tensor, Tensor]:
     """Motion vectors (B, 2, h, w) in input pixels, finite, at ``size`` (W, H) (nearest), and the per-axis
     output/input scale (1, 2, 1, 1) that turns them into output pixels."""
-    m = torch.nan_to_num(motion, nan=0.0, posinf=0.0, neginf=0.0).clamp(-1e4, 1e4)
+    m = finite_motion(motion)
     h, w = m.shape[-2:]
     scale = torch.tensor([size[0] / w, size[1] / h], dtype=m.dtype).view(1, 2, 1, 1)
     if (w, h) != tuple(size):

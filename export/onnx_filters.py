@@ -48,7 +48,7 @@ from rtdenoise.denoise.asvgf.adaptive_atrous import dense_adaptive_atrous, level
 from rtdenoise.denoise.asvgf.gradients import gradient_lambda
 from rtdenoise.denoise.common.color import luminance
 from rtdenoise.denoise.common.inputs import factors_of, prepare, with_factors
-from rtdenoise.denoise.common.remodulation import supersample_factors
+from rtdenoise.denoise.common.remodulation import fresh_state, supersample_factors
 from rtdenoise.denoise.common.precision import storer
 from rtdenoise.denoise.common.reproject import PrevGeometry
 from rtdenoise.denoise.relax.demodulate import factors_of as relax_factors_of, split as relax_split
@@ -243,7 +243,7 @@ def relax_step(frame: Frame, state, valid: Tensor, params) -> tuple[Tensor, dict
     prev_factors = None
     if params.supersample_factors:  # no history: this frame's factors, count 1 (as the torch step's None)
         cur = relax_factors_of(s)
-        prev_factors = torch.where(ok, state.factors.to(cur.dtype), torch.cat([cur, torch.ones_like(cur[:, :1])], 1))
+        prev_factors = torch.where(ok, state.factors.to(cur.dtype), fresh_state(cur))
     out, st = relax_finish(frame, s, d_pack, s_pack, params, shortcut=False, prev_factors=prev_factors)
     new = {"diffuse": st.diffuse, "specular": st.specular, "depth": st.prev.depth, "normal": st.prev.normal,
            "hit": st.prev.hit}
@@ -284,9 +284,9 @@ def filter_step(method: str, frame: Frame, state, valid: Tensor, params) -> tupl
            "depth": store(g.depth), "normal": store(g.normal), "hit": store(g.hit)}
     if params.supersample_factors:  # no history: this frame's factors, count 1 (as the torch step's None)
         cur = factors_of(prep)
-        first = torch.cat([cur, torch.ones_like(cur[:, :1])], 1)
-        factors, new["factors"] = supersample_factors(cur, torch.where(ok, state.factors.to(cur.dtype), first),
-                                                      frame.motion, torch.where(ok, conf_t, torch.zeros_like(conf_t)),
+        prev = torch.where(ok, state.factors.to(cur.dtype), fresh_state(cur))
+        factors, new["factors"] = supersample_factors(cur, prev, frame.motion,
+                                                      torch.where(ok, conf_t, torch.zeros_like(conf_t)),
                                                       g.hit, params.factor_alpha, params.factor_box_sigma)
         new["factors"] = store(new["factors"])
         prep = with_factors(prep, factors)

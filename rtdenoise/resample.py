@@ -11,6 +11,11 @@ import torch.nn.functional as F
 from torch import Tensor
 
 
+def finite_motion(motion: Tensor) -> Tensor:
+    """Motion vectors with NaN / Inf replaced by 0 and clamped to +-1e4 px (far off screen: the history is dropped)."""
+    return torch.nan_to_num(motion, nan=0.0, posinf=0.0, neginf=0.0).clamp(-1e4, 1e4)
+
+
 def output_grid(out_size: tuple[int, int], like: Tensor) -> Tensor:
     """Output pixel centres (1, 2, Ho, Wo) in output pixels."""
     w, h = out_size

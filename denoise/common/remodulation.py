@@ -29,7 +29,7 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-from rtdenoise.resample import warp_previous_output
+from rtdenoise.resample import finite_motion, warp_previous_output
 
 from .color import rgb_to_ycocg, ycocg_to_rgb
 from .taps import box_clamp
@@ -47,6 +47,11 @@ def _rgb(x: Tensor) -> Tensor:
 MAX_COUNT = 1024.0  # the count only sets alpha = 1 / n until 1 / n < factor_alpha: any cap above 1 / 0.01 is exact
 
 
+def fresh_state(factors: Tensor) -> Tensor:
+    """The state of factors seen for the first time: the factors and a count of 1."""
+    return torch.cat([factors, torch.ones_like(factors[:, :1])], 1)
+
+
 def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
                         hit: Tensor, alpha, box_sigma) -> tuple[Tensor, Tensor]:
     """Accumulate ``factors`` (B, C, H, W) over frames (module docstring).
@@ -58,13 +63,9 @@ def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor
 
     Returns (factors to remodulate with (B, C, H, W), new state (B, C + 1, H, W): factors and count).
     """
-    one = torch.ones_like(factors[:, :1])
     if previous is None or previous.shape[1] != factors.shape[1] + 1:
-        return factors, torch.cat([factors, one], 1)
-    if motion is None:
-        m = torch.zeros_like(factors[:, :2])
-    else:
-        m = torch.nan_to_num(motion.to(factors.dtype), nan=0.0, posinf=0.0, neginf=0.0).clamp(-1e4, 1e4)
+        return factors, fresh_state(factors)
+    m = torch.zeros_like(factors[:, :2]) if motion is None else finite_motion(motion.to(factors.dtype))
     warped, on = warp_previous_output(previous.to(factors.dtype), m, 1.0, mode="bilinear")
     keep = valid * on * hit  # off screen, rejected by the filter's reprojection, or background: start afresh
     n = keep * (warped[:, -1:].clamp(0, MAX_COUNT - 1) + 1) + (1 - keep)

@@ -9,8 +9,9 @@ from torch import Tensor
 from ..common.atrous import GAUSS3_NRD, Views, atrous_level
 from ..common.color import luminance
 from ..common.gbuffer import Guide
-from ..common.taps import Padded, box_mean
+from ..common.taps import box_mean
 from ..common.weights import luminance_exponent
+from .history_fix import strided_5x5_mean
 from .weights import geometry_weight, lobe_cos, normal_weight, roughness_weight
 
 
@@ -44,19 +45,8 @@ def young_spatial_mean(signal: Tensor, packed: Tensor, guide: Guide, params, sho
     young = packed[:, 8:9] <= int(params.young_spatial_frames) + 0.5
     if shortcut and not bool(young.any()):
         return signal
-    g = guide
-    cos_d = lobe_cos(torch.ones_like(g.depth), params.lobe_angle_fraction, params.lobe_angle_slack_deg)
-    ps, px, pn, ph = Padded(signal, 2), Padded(g.position, 2), Padded(g.normal, 2), Padded(g.hit, 2)
-    num, den = signal, torch.ones_like(g.depth)
-    for j in range(-2, 3):
-        for i in range(-2, 3):
-            if i == 0 and j == 0:
-                continue
-            w = (ph.tap(i, j) * g.hit * normal_weight(g.normal, pn.tap(i, j), cos_d)
-                 * geometry_weight(g.position, g.normal, g.depth, px.tap(i, j), params.depth_threshold))
-            num = num + w * ps.tap(i, j)
-            den = den + w
-    return torch.where(young, num / den, signal)
+    cos_d = lobe_cos(torch.ones_like(guide.depth), params.lobe_angle_fraction, params.lobe_angle_slack_deg)
+    return torch.where(young, strided_5x5_mean(signal, guide, cos_d, 1, params.depth_threshold), signal)
 
 
 def relax_atrous(signal: Tensor, variance: Tensor, guide: Guide, roughness: Tensor | None, phi_l: Tensor,

@@ -47,20 +47,28 @@ def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, 
         sel = young & (stride_of_pixel == st)
         if shortcut and not bool(sel.any()):
             continue
-        pc, px, pn, ph = Padded(col, 2 * st), Padded(g.position, 2 * st), Padded(g.normal, 2 * st), Padded(g.hit, 2 * st)
-        num, den = col, torch.ones_like(h)
-        for j in range(-2, 3):
-            for i in range(-2, 3):
-                if i == 0 and j == 0:
-                    continue
-                dx, dy = i * st, j * st
-                w = (ph.tap(dx, dy) * g.hit
-                     * geometry_weight(g.position, g.normal, g.depth, px.tap(dx, dy), params.depth_threshold)
-                     * normal_weight(g.normal, pn.tap(dx, dy), cos_l))
-                num = num + w * pc.tap(dx, dy)
-                den = den + w
-        out = torch.where(sel, num / den, out)
+        out = torch.where(sel, strided_5x5_mean(col, g, cos_l, st, params.depth_threshold), out)
     return torch.cat([out, packed[:, 8:]], 1)
+
+
+def strided_5x5_mean(col: Tensor, g: Guide, cos_l: Tensor, stride: int, threshold: Tensor) -> Tensor:
+    """The centre (weight 1) and its 24 neighbours at (i, j) * stride, i, j in -2..2, weighted by hit, plane
+    distance and the lobe normal weight ``cos_l``: the history fix's blur, and (stride 1, diffuse lobe) the
+    young-pixel mean of :func:`rtdenoise.denoise.relax.atrous.young_spatial_mean`."""
+    st = int(stride)
+    pc, px, pn, ph = Padded(col, 2 * st), Padded(g.position, 2 * st), Padded(g.normal, 2 * st), Padded(g.hit, 2 * st)
+    num, den = col, torch.ones_like(g.hit)
+    for j in range(-2, 3):
+        for i in range(-2, 3):
+            if i == 0 and j == 0:
+                continue
+            dx, dy = i * st, j * st
+            w = (ph.tap(dx, dy) * g.hit
+                 * geometry_weight(g.position, g.normal, g.depth, px.tap(dx, dy), threshold)
+                 * normal_weight(g.normal, pn.tap(dx, dy), cos_l))
+            num = num + w * pc.tap(dx, dy)
+            den = den + w
+    return num / den
 
 
 def _per_pixel_stride(col: Tensor, g: Guide, cos_l: Tensor, stride: Tensor, threshold: Tensor) -> Tensor:
