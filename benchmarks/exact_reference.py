@@ -19,23 +19,25 @@ from rtdenoise.metrics import psnr
 from rtdenoise.sequence import Sequence
 
 ROOM = Path(__file__).resolve().parents[1] / "tests" / "data" / "conformance" / "room_x1"
-CASES = [("bilateral", {}), ("svgf", {}), ("asvgf", {}), ("relax", {}),
-         ("relax", {"prepass_radius_diffuse": 30.0, "prepass_radius_specular": 50.0})]
+CASES = [("bilateral", {}, None), ("bilateral", {}, 1), ("bilateral", {}, 10**6),
+         ("svgf", {}, None), ("asvgf", {}, None), ("relax", {}, None),
+         ("relax", {"prepass_radius_diffuse": 30.0, "prepass_radius_specular": 50.0}, None)]
 
 
 def main() -> None:
     torch.set_num_threads(1)
     seq = Sequence(ROOM)
     ref = seq.reference(0, channels=("color", "diffuse", "specular"))
-    for name, over in CASES:
+    for name, over, spp in CASES:
         d = Denoiser(name, method_module(name).Params(**over))
         f = seq.frame(0)  # every channel: each method reads what it needs
         f = dataclasses.replace(f, color=ref.color, diffuse=ref.diffuse, specular=ref.specular,
                                 reshade=ref.color, motion=torch.zeros_like(f.motion))
-        f.extras = {}
+        f.extras = {"spp": seq.meta.reference_spp if spp is None else spp}  # what the input is: a 256-spp render
         with torch.no_grad():
             outs, _ = d([dataclasses.replace(f, index=i) for i in range(60)])
-        print(f"{name:9s} {str(over or 'defaults'):62s} frame 0 {float(psnr(outs[0], ref.color)):5.1f} dB, "
+        said = f"spp {seq.meta.reference_spp if spp is None else spp}"
+        print(f"{name:9s} {str(over or 'defaults'):62s} {said:12s} frame 0 {float(psnr(outs[0], ref.color)):5.1f} dB, "
               f"frame 59 {float(psnr(outs[-1], ref.color)):5.1f} dB")
 
 

@@ -5,6 +5,15 @@ the guidance is [albedo / sigma_albedo, normal / sigma_normal, log(depth) / sigm
 weighs the three features with their own scales, and each scale stays a differentiable tensor. Where kornia
 does not fit: it has no per-pixel validity, so background pixels are kept as seen (not blurred) by the caller,
 and a single frame has no temporal reuse at all (this method is the spatial-only baseline).
+
+The declared sample count (``spp`` of sequence.json, via ``frame.extras``) sets how much of the input is kept: the
+Monte Carlo variance of a pixel falls as 1 / spp while the blur's bias does not, so the MSE-optimal blend of the
+input x and its blur m keeps the share g = spp / (spp + noise_to_bias) of x (a Wiener gain with one global
+variance-to-squared-bias ratio). The blend is done on x / (1 + x), so a 1e6 firefly cannot leak through at any g.
+At 1 spp g is 1 % (the plain blur to 0.005 dB); a clean input declared as such (a converged render at its
+sample count, or an exact image at a very large one) is left nearly as it is, which no spatial filter could
+otherwise tell from noise. noise_to_bias = 100 maximises the mean PSNR over 1, 4, 16 and 64 spp on
+configs/data/spp_sweep.yaml (docs/DENOISERS.md, "Declared sample count"). kornia has no such blend: written here.
 """
 
 from __future__ import annotations
@@ -17,7 +26,7 @@ from torch import Tensor
 
 from rtdenoise.frame import Frame
 
-from .common.inputs import output_size, prepare, remodulated
+from .common.inputs import output_size, prepare, remodulated, samples_per_pixel
 from .common.params import ParamsBase, knob, setting
 from .common.upsample import to_output_size
 
@@ -34,6 +43,9 @@ class Params(ParamsBase):
                                 "this project")
     sigma_normal: Tensor = knob(0.2, 1e-3, 10.0, "normal difference (L1 over xyz) scale", "this project")
     sigma_depth: Tensor = knob(0.05, 1e-4, 10.0, "relative depth difference scale", "this project")
+    noise_to_bias: Tensor = knob(100.0, 1e-2, 1e6, "1-spp noise variance over the blur's squared bias: the output keeps "
+                                 "spp / (spp + noise_to_bias) of the input (1 % at 1 spp)",
+                                 "this project: fitted on configs/data/spp_sweep.yaml")
     kernel_size: int = setting(9, "taps per axis (odd)", "this project", (3, 31))
     specular_in_albedo: bool = setting(True, "demodulate by albedo + specular_albedo (metals: albedo 0)",
                                        "this project")
@@ -66,5 +78,15 @@ def step(frame: Frame, state: State | None, params: Params) -> tuple[Tensor, Sta
     sig_s = (params.sigma_space * torch.ones(b, 2, dtype=prep.cdt))
     one = torch.ones(b, dtype=prep.cdt)
     blurred = KF.joint_bilateral_blur(prep.illumination, guidance, k, one, sig_s, border_type="reflect")
-    out = remodulated(blurred, prep, params.albedo_eps)
+    spp = samples_per_pixel(frame)
+    kept = spp / (spp + params.noise_to_bias.to(prep.cdt))
+    out = remodulated(blend_compressed(blurred, prep.illumination, kept), prep, params.albedo_eps)
     return to_output_size(out, output_size(frame), frame.jitter).to(prep.dtype), State()
+
+
+def blend_compressed(base: Tensor, x: Tensor, kept: Tensor) -> Tensor:
+    """base + kept * (x - base) on c = v / (1 + v) (radiance >= 0), mapped back: a firefly in ``x`` adds at most
+    ``kept`` to c, so at a small ``kept`` it cannot leak through as it would in a linear blend."""
+    cb, cx = base / (1 + base), x / (1 + x)
+    c = (cb + kept * (cx - cb)).clamp(0.0, 1.0 - 1e-6)
+    return c / (1 - c)

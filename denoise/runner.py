@@ -69,7 +69,7 @@ class Denoiser(nn.Module):
         state = None
         for i in range(len(seq)):
             f = seq.frame(i, channels=names, dtype=dtype, finite_gbuffers=False)
-            f.extras["output_size"] = tuple(seq.meta.output_size)
+            f.extras.update(seq.frame_extras())
             t = time.perf_counter()
             out, state = self.impl.step(f, state, params)
             yield i, out, (time.perf_counter() - t) * 1e3

@@ -214,6 +214,11 @@ class Sequence:
             index=index,
         )
 
+    def frame_extras(self) -> dict:
+        """What a method reads of sequence.json besides the channels (``Frame.extras``): ``output_size`` (W, H) and
+        ``spp``, the samples per pixel of ``color`` (the cross-bilateral blends toward its input as it grows)."""
+        return {"output_size": tuple(self.meta.output_size), "spp": int(self.meta.spp)}
+
     def reference(self, index: int, channels: Iterable[str] = ("color",), dtype: torch.dtype | None = torch.float32) -> Frame:
         """Load reference frame ``index`` (output_size)."""
         path = self.reference_path(index)

@@ -1,6 +1,7 @@
 """Invariants and behaviour of every classical denoiser on the conformance renders (real inputs).
 
-- constant illumination stays constant; an exact reference as input is left nearly unchanged (> 45 dB);
+- constant illumination stays constant; an exact reference as input is left nearly unchanged (> 45 dB; the
+  spatial-only cross-bilateral when the input is declared exact through ``spp``);
 - a static scene converges to the accumulated mean; energy is kept (output mean tracks the input's);
 - each method lowers the error of the noisy input on both conformance sequences.
 """
@@ -61,7 +62,7 @@ def frames_of(seq, method):
     names = d.channels(seq)
     frames = [seq.frame(i, channels=names) for i in range(len(seq))]
     for f in frames:
-        f.extras["output_size"] = tuple(seq.meta.output_size)
+        f.extras.update(seq.frame_extras())
     return d, frames
 
 
@@ -134,9 +135,8 @@ def test_exact_reference_input_is_left_nearly_unchanged(method, sequences):
     the history is long, the output is the input above 45 dB.
 
     The first frames are blurred by design (one frame cannot tell signal from noise: SVGF's 7x7 spatial variance,
-    ReLAX's history fix), and the steady state must forget them. Every method at its defaults. Not met, so not
-    tested: the cross-bilateral filter (spatial only, it blurs lighting at its kernel size: 31.6 dB) and ReLAX
-    with NRD's pre-pass turned on (off by default; it has no luminance weight and blurs clean input every frame:
+    ReLAX's history fix), and the steady state must forget them. Every method at its defaults. The spatial-only
+    cross-bilateral is the next test. Not met, so not tested: ReLAX with NRD's pre-pass turned on (off by default; it has no luminance weight and blurs clean input every frame:
     36 dB at 30 / 50 px height-scaled, 26 dB unscaled).
     """
     seq = sequences["room_x1"]
@@ -150,6 +150,32 @@ def test_exact_reference_input_is_left_nearly_unchanged(method, sequences):
     outs, _ = run(d, [dataclasses.replace(f0, index=i) for i in range(60)])
     first, last = psnr(outs[0], f0.color), psnr(outs[-1], f0.color)
     assert last > 45, f"{method}: {last:.1f} dB after 60 frames (first frame {first:.1f} dB)"
+
+
+def exact_reference_frame(seq, frames):
+    ref = seq.reference(0, channels=("color",))
+    f0 = dataclasses.replace(frames[0], color=ref.color)  # the bilateral reads no motion: one frame
+    f0.extras = {}
+    return f0
+
+
+def test_exact_reference_input_is_left_nearly_unchanged_by_the_bilateral_when_declared_exact(sequences):
+    """A spatial filter cannot tell a clean image from noise; the cross-bilateral is told by the declared sample
+    count (sequence.json ``spp``): it keeps spp / (spp + noise_to_bias) of its input. The 256-spp reference
+    declared exact (10^6 spp) comes out as it went in (> 45 dB); declared at its true 256 spp the blend still
+    pulls it 28 % toward the blur (about 42 dB: on renders that pull removes noise, docs/DENOISERS.md); at 1 spp
+    it is the plain blur (the real-time case, about 32 dB). The change falls as the declared count grows."""
+    seq = sequences["room_x1"]
+    d, frames = frames_of(seq, "bilateral")
+    f0 = exact_reference_frame(seq, frames)
+    got = {}
+    for spp in (1, 16, 256, 10**6):
+        o, _ = run(d, [dataclasses.replace(f0, extras={"spp": spp})])
+        got[spp] = psnr(o[0], f0.color)
+    assert got[10**6] > 45, f"declared exact: {got[10**6]:.1f} dB"
+    assert got[1] < got[16] < got[256] < got[10**6], f"PSNR vs its input by declared spp: {got}"
+    plain, _ = run(Denoiser("bilateral", d.impl.Params(noise_to_bias=1e6)), [f0])
+    assert abs(got[1] - psnr(plain[0], f0.color)) < 0.3, "at 1 spp the blend is not the plain blur"
 
 
 @pytest.mark.parametrize("method", TEMPORAL)

@@ -54,7 +54,7 @@ def test_finite_differences_match_autograd_for_every_tuned_knob(small_seq, tmp_p
         frames = [f.to(dtype=torch.float64) for f in frames]
         refs = [r.double() for r in refs]
         for f in frames:
-            f.extras["output_size"] = tuple(seq.meta.output_size)
+            f.extras.update(seq.frame_extras())
         loss_fn = DenoiseLoss(LossConfig(perceptual_weight=0.0, temporal_weight=0.25))
         loss, _ = clip_loss(filt, frames, refs, loss_fn, 1.0)
         loss.backward()

@@ -120,7 +120,7 @@ def load_clip(seq: Sequence, start: int, length: int, channels: list[str]):
     frames, refs = [], []
     for i in range(start, start + length):
         f = seq.frame(i, channels=channels, finite_gbuffers=False)
-        f.extras["output_size"] = tuple(seq.meta.output_size)
+        f.extras.update(seq.frame_extras())
         frames.append(f)
         refs.append(seq.reference(i).color)
     return frames, refs

@@ -64,6 +64,12 @@ def output_size(frame: Frame) -> tuple[int, int] | None:
     return None if s is None else (int(s[0]), int(s[1]))
 
 
+def samples_per_pixel(frame: Frame) -> float:
+    """Samples per pixel of ``frame.color``: ``frame.extras['spp']`` (set by the runner from sequence.json), else 1."""
+    s = frame.extras.get("spp") if frame.extras else None
+    return 1.0 if s is None else float(s)
+
+
 def factors_of(prep: Prepared) -> Tensor:
     """The remodulation factors packed (B, 3 or 6, H, W): albedo factor, then emission when the scene has it."""
     return prep.factor if prep.emission is None else torch.cat([prep.factor, prep.emission], 1)

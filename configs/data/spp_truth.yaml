@@ -1,0 +1,17 @@
+# Is what the cross-bilateral removes from a converged render noise? Two scenes of configs/data/spp_sweep.yaml,
+# 2 frames, inputs at 64, 256 and 1024 spp against a 4096-spp reference (docs/DENOISERS.md, "Declared sample
+# count"). About 3 minutes on 2 busy cores.
+defaults:
+  frames: 2
+  output_size: [96, 96]
+  scale: 1
+  reference_spp: 4096
+  reshade: false
+  max_depth: 5
+sequences:
+  - {name: random_700_spp64, family: random, seed: 700, spp: 64}
+  - {name: random_700_spp256, family: random, seed: 700, spp: 256}
+  - {name: random_700_spp1024, family: random, seed: 700, spp: 1024}
+  - {name: diffuse_box_702_spp64, family: diffuse_box, seed: 702, spp: 64}
+  - {name: diffuse_box_702_spp256, family: diffuse_box, seed: 702, spp: 256}
+  - {name: diffuse_box_702_spp1024, family: diffuse_box, seed: 702, spp: 1024}
