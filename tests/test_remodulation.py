@@ -3,7 +3,10 @@
 - over the room's jittered frames the temporal methods get closer to the 256-spp reference with them than without;
 - an emitter that switches off is dark in the very next frame (no ghost), an unchanged view is a fixed point;
 - where the filter's reprojection rejects the history (or the view moves off screen) the factors start afresh;
-- NaN and Inf in albedo and emission never reach the factors' state (they are sanitised before it).
+- NaN and Inf in albedo and emission never reach the factors' state (they are sanitised before it);
+- upscaling (room_x2, 32x32 -> 64x64), the factors accumulated at output size: closer to the reference in every
+  frame than at input size; a fixed jitter over an unchanged view is a fixed point; a switched-off emitter is dark
+  at once; a rejected history starts afresh from this frame's samples.
 """
 
 from __future__ import annotations
@@ -14,12 +17,13 @@ from pathlib import Path
 import pytest
 import torch
 
-from rtdenoise.denoise.common.remodulation import supersample_factors
+from rtdenoise.denoise.common.remodulation import reconstruct_at_output, remodulate_upscaled, supersample_factors
 from rtdenoise.denoise.runner import Denoiser
 from rtdenoise.metrics import psnr
 from rtdenoise.sequence import Sequence
 
 ROOM = Path(__file__).parent / "data" / "conformance" / "room_x1"
+ROOM_X2 = ROOM.parent / "room_x2"
 TEMPORAL = ("svgf", "asvgf", "relax")
 
 pytestmark = pytest.mark.usefixtures("one_thread")
@@ -106,15 +110,83 @@ def test_rejected_or_off_screen_history_starts_afresh(seq):
     assert torch.allclose(st[:, -1:][hit.bool()], torch.full_like(hit, 8.0)[hit.bool()])
 
 
+@pytest.mark.parametrize("room", ["room_x1", "room_x2"])
 @pytest.mark.parametrize("method", TEMPORAL)
-def test_supersampled_state_stays_finite_with_nan_and_inf_in_the_factors(method, seq):
+def test_supersampled_state_stays_finite_with_nan_and_inf_in_the_factors(method, room):
     d = Denoiser(method)
+    seq = Sequence(ROOM.parent / room)
     state = None
     with torch.no_grad():
         for i in range(3):
             f = seq.frame(i, channels=d.channels(seq), finite_gbuffers=False)
-            f.extras = {}
+            f.extras = seq.frame_extras()
             f.albedo[..., :5, :5] = float("nan")
             f.emission[..., 10:15, :5] = float("inf")
             out, state = d.step(f, state)
             assert torch.isfinite(out).all() and torch.isfinite(state.factors).all()
+
+
+@pytest.fixture(scope="module")
+def seq_x2():
+    return Sequence(ROOM_X2)
+
+
+@pytest.mark.parametrize("method", TEMPORAL)
+def test_factors_at_output_size_bring_the_upscaled_output_closer_to_the_reference(method, seq_x2):
+    """At 2x the factors accumulated at input size converge to the input pixel's footprint; at output size each
+    output pixel gathers its own over the jitter sequence (and the bicubic's ringing around the light is gone)."""
+    refs = [seq_x2.reference(i).color for i in range(len(seq_x2))]
+    got = {}
+    for at_output in (True, False):
+        d = Denoiser(method, Denoiser(method).impl.Params(factors_at_output=at_output))
+        got[at_output] = [float(psnr(o, r)) for (_, o, _), r in zip(d.run_sequence(seq_x2), refs)]
+    gains = [a - b for a, b in zip(got[True], got[False])]
+    assert min(gains) > 0.0 and sum(gains) / len(gains) > 0.15, f"{method}: PSNR gain per frame {gains}"
+
+
+def upscaled_frame(seq_x2, method):
+    d = Denoiser(method)
+    f = seq_x2.frame(0, channels=d.channels(seq_x2))
+    f.extras = seq_x2.frame_extras()
+    return d, dataclasses.replace(f, motion=torch.zeros_like(f.motion))
+
+
+@pytest.mark.parametrize("method", TEMPORAL)
+def test_upscaled_factors_of_an_unchanged_view_are_a_fixed_point_and_an_emitter_goes_dark_at_once(method, seq_x2):
+    d, f = upscaled_frame(seq_x2, method)
+    lit = torch.zeros_like(f.emission)  # a 6x6 (input) patch of the back wall made an emitter (radiance 5)
+    lit[..., 10:16, 13:19] = 5.0 * (f.depth[..., 10:16, 13:19] > 0)
+    f = dataclasses.replace(f, emission=f.emission + lit, color=f.color + lit)
+    assert float(lit.sum()) > 0
+    state, factors = None, []
+    with torch.no_grad():
+        for i in range(5):  # the same jitter every frame: the same samples, so nothing to accumulate
+            _, state = d.step(dataclasses.replace(f, index=i), state)
+            factors.append(state.factors[:, :-1])
+        assert state.factors.shape[-2:] == (64, 64), "the factors are not kept at output size"
+        assert float((factors[-1] - factors[0]).abs().max()) < 1e-5, "an unchanged view's factors drifted"
+        dark = dataclasses.replace(f, index=5, emission=torch.zeros_like(f.emission),
+                                   color=(f.color - f.emission).clamp_min(0))
+        _, state = d.step(dark, state)
+    emission = state.factors[:, -4:-1]  # the additive factor: emission on surfaces
+    assert float(emission[..., 22:30, 28:36].abs().max()) < 1e-5, (
+        f"{method}: the switched-off light still glows in its factors")
+
+
+def test_upscaled_factors_start_afresh_where_the_history_is_rejected(seq_x2):
+    f = seq_x2.frame(1)
+    hit = (f.depth > 0).float()
+    illum = torch.full_like(f.color, 0.5)
+    prev = torch.cat([torch.rand(1, 6, 64, 64), torch.full((1, 1, 64, 64), 7.0)], 1)
+    args = ([illum], [f.albedo], f.emission, f.color, hit, 1e-3)
+    out, st = remodulate_upscaled(*args, prev, f.motion, torch.zeros_like(hit), f.jitter, (64, 64), 0.1, 1.0)
+    cur = torch.cat([torch.where(hit > 0, f.albedo.clamp_min(1e-3), 0 * f.albedo),
+                     torch.where(hit > 0, f.emission, f.color)], 1)
+    now, weight, _ = reconstruct_at_output(cur, (64, 64), f.jitter)
+    surface = reconstruct_at_output(hit, (64, 64), f.jitter)[0] == 1  # output pixels whose 3x3 samples all hit
+    assert torch.allclose(st[:, :6][surface.expand(-1, 6, -1, -1)], now[surface.expand(-1, 6, -1, -1)], atol=1e-6)
+    assert torch.allclose(st[:, 6:][surface], weight[surface])
+    # a static view of a kept history: the count grows by this frame's weight
+    _, st2 = remodulate_upscaled(*args, st, torch.zeros_like(f.motion), torch.ones_like(hit), f.jitter, (64, 64),
+                                 0.1, 1.0)
+    assert torch.allclose(st2[:, 6:][surface], 2 * weight[surface], atol=1e-5)

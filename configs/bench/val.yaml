@@ -12,14 +12,17 @@ methods:
   - {name: bilateral, method: bilateral}
   - {name: svgf, method: svgf}
   - {name: svgf-frame-factors, method: svgf, overrides: {supersample_factors: false}}   # the paper's remodulation
+  - {name: svgf-input-factors, method: svgf, overrides: {factors_at_output: false}, scales: [2.0]}   # upscaling: factors accumulated at input size, then bicubic
   - {name: svgf-full, method: svgf, full_pipeline: true}
   - {name: svgf-tuned, method: svgf, params: configs/tuned/svgf.yaml}
   - {name: asvgf, method: asvgf}
   - {name: asvgf-frame-factors, method: asvgf, overrides: {supersample_factors: false}}
+  - {name: asvgf-input-factors, method: asvgf, overrides: {factors_at_output: false}, scales: [2.0]}
   - {name: asvgf-fixed5, method: asvgf, overrides: {adaptive_levels: false}}
   - {name: asvgf-tuned, method: asvgf, params: configs/tuned/asvgf.yaml}
   - {name: relax, method: relax}
   - {name: relax-frame-factors, method: relax, overrides: {supersample_factors: false}}
+  - {name: relax-input-factors, method: relax, overrides: {factors_at_output: false}, scales: [2.0]}
   - {name: relax-full, method: relax, full_pipeline: true}   # every path: what 'only what the scene needs' saves
   - {name: relax-tuned, method: relax, params: configs/tuned/relax.yaml}
   # each followed by the engine's temporal anti-aliasing pass (rtdenoise.denoise.taa, Falcor's defaults)

@@ -8,14 +8,12 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 
 from ..common.color import luminance
-from ..common.inputs import output_size, prepare, with_factors
+from ..common.inputs import prepare
 from ..common.precision import storer
 from ..common.reproject import PrevGeometry
-from ..common.upsample import to_output_size
 from ..svgf.filter_moments import estimate_variance
-from ..svgf.modulate import modulate
 from ..svgf.reproject import temporal_accumulate
-from ..svgf.step import remodulation_factors
+from ..svgf.step import remodulated_output
 from .adaptive_atrous import adaptive_atrous, level_count
 from .gradients import gradient_lambda
 from .params import ASVGFParams, ASVGFState
@@ -50,8 +48,7 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams) -> tuple[T
     illum, variance = estimate_variance(illum, moments, h, prep.guide, params)
     counts = level_count(illum, variance, prep.guide.hit, params) if params.adaptive_levels else None
     filtered, feedback, stats = adaptive_atrous(illum, variance, prep.guide, params, counts, params.feedback_level)
-    factors, factor_state = remodulation_factors(frame, prep, state, conf, params)
-    out = modulate(filtered, prep if factors is None else with_factors(prep, factors), params.albedo_eps)
+    out, factor_state = remodulated_output(frame, prep, filtered, state, conf, params)
     store = storer(prep.dtype)
     new_state = ASVGFState(store(feedback), store(moments), store(h),
                            PrevGeometry.of(prep.guide, frame.jitter, frame.camera, store),
@@ -60,4 +57,4 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams) -> tuple[T
                            antilag=None if antilag is None else antilag.detach(),
                            level_count=None if counts is None else counts)
     new_state.stats = stats
-    return store(to_output_size(out, output_size(frame), frame.jitter)), new_state
+    return store(out), new_state

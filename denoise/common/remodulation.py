@@ -22,6 +22,14 @@ remodulation: the clamp stops ghosts at disocclusions and lets an emitter that s
 3x3 box holds only zeros). Static factors are a fixed point, so constant inputs and an exact reference stay as they
 are. Not in the SVGF paper, Falcor or NRD, which remodulate with the current frame and leave the aliasing to a TAA
 or DLSS pass that follows (rtdenoise.denoise.taa); ``supersample_factors: false`` gives their form.
+
+Upscaling (output larger than input): accumulated at input size, the factors converge to the *input* pixel's
+footprint, and the bicubic upsample of the remodulated colour cannot bring back the detail of the output grid.
+There :func:`remodulate_upscaled` accumulates them at output size, TAAU-style: each output pixel takes this
+frame's 3x3 input samples around its centre, weighted by exp(-2.29 d^2) (d: the distance in output pixels, UE4
+TAAU's fit of a Blackman-Harris window), and blends them in with that weight, so over the jitter sequence every
+output pixel gathers its own footprint; the denoised illumination (smooth: no texture) is upsampled and multiplied in at output size. The background is one
+more factor (albedo 0, "emission" = the colour seen), so silhouettes are supersampled as well.
 """
 
 from __future__ import annotations
@@ -29,10 +37,11 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-from rtdenoise.resample import finite_motion, warp_previous_output
+from rtdenoise.resample import finite_motion, output_grid, warp_previous_output
 
 from .color import rgb_to_ycocg, ycocg_to_rgb
-from .taps import box_clamp
+from .taps import box_bounds, box_clamp, box_mean
+from .upsample import to_output_size
 
 
 def _ycocg(x: Tensor) -> Tensor:
@@ -75,3 +84,85 @@ def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor
     a = torch.maximum(1 / n, alpha * torch.ones_like(n))  # alpha: a float or a 0-dim tensor (an ONNX input)
     out = prev + a * (factors - prev)
     return out, torch.cat([out, n], 1)
+
+
+def reconstruct_at_output(x: Tensor, out_size: tuple[int, int], jitter: Tensor | None
+                          ) -> tuple[Tensor, Tensor, Tensor]:
+    """This frame's samples of ``x`` (B, C, H, W) at each output pixel of ``out_size`` (W, H), TAAU-style.
+
+    Input pixel i has its sample at i + 0.5 + jitter (format v1). Each output pixel takes the 3x3 input samples
+    around the nearest one, weighted by exp(-2.29 d^2) with d the sample's distance in output pixels (UE4 TAAU's
+    fit of a Blackman-Harris window). Returns (the weighted mean (B, C, Ho, Wo), the total weight capped at 1
+    (B, 1, Ho, Wo): how much this frame says about the pixel, the flat index (B, 1, Ho * Wo) of the nearest
+    sample)."""
+    b, _, h, w = x.shape
+    wo, ho = out_size
+    s = torch.tensor([wo / w, ho / h], dtype=x.dtype, device=x.device).view(1, 2, 1, 1)
+    j = torch.zeros(b, 2, dtype=x.dtype, device=x.device) if jitter is None else jitter.to(x)
+    q = output_grid(out_size, x) / s - j.view(-1, 2, 1, 1)  # output centres in input pixels, minus the jitter
+    i0 = torch.floor(q)
+    i0 = torch.stack([i0[:, 0].clamp(0, w - 1), i0[:, 1].clamp(0, h - 1)], 1)
+    total = torch.zeros_like(q[:, :1])
+    acc = torch.zeros(b, x.shape[1], ho, wo, dtype=x.dtype, device=x.device)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            i = i0 + torch.tensor([dx, dy], dtype=x.dtype, device=x.device).view(1, 2, 1, 1)
+            inside = ((i[:, 0:1] >= 0) & (i[:, 0:1] <= w - 1) & (i[:, 1:2] >= 0) & (i[:, 1:2] <= h - 1)).to(x.dtype)
+            i = torch.stack([i[:, 0].clamp(0, w - 1), i[:, 1].clamp(0, h - 1)], 1)
+            d = (q - i - 0.5) * s
+            wk = torch.exp(-2.29 * (d * d).sum(1, keepdim=True)) * inside
+            acc = acc + wk * _gather(x, _flat(i, w), out_size)
+            total = total + wk
+    return acc / total.clamp_min(1e-8), total.clamp_max(1.0), _flat(i0, w)
+
+
+def _flat(i: Tensor, w: int) -> Tensor:
+    return (i[:, 1] * w + i[:, 0]).long().reshape(i.shape[0], 1, -1)
+
+
+def _gather(x: Tensor, index: Tensor, out_size: tuple[int, int]) -> Tensor:
+    b, c = x.shape[:2]
+    return x.flatten(2).gather(2, index.expand(b, c, -1)).view(b, c, out_size[1], out_size[0])
+
+
+def remodulate_upscaled(illuminations: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor,
+                        hit: Tensor, eps: float, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
+                        jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma
+                        ) -> tuple[Tensor, Tensor]:
+    """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
+    docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
+
+    Inputs at input size: K denoised illuminations and their demodulation factors (B, 3, H, W) each (SVGF: one;
+    ReLAX: diffuse, specular), ``emission`` (None: none), ``color`` the sanitised input colour (kept on the
+    background), ``hit`` (B, 1, H, W), ``valid`` the filter's reprojection confidence; ``previous`` the last
+    state at output size (None, or another shape: start afresh). On surfaces the current factors are
+    max(factor, eps) and the emission, on the background 0 and the colour seen, so a static view is exact.
+    """
+    zero = torch.zeros_like(color)
+    cur = torch.cat([torch.where(hit > 0, f.clamp_min(eps), zero) for f in factors]
+                    + [torch.where(hit > 0, zero if emission is None else emission, color)], 1)
+    b, c, h, w = cur.shape
+    wo, ho = out_size
+    now, weight, index = reconstruct_at_output(cur, out_size, jitter)
+    if previous is None or tuple(previous.shape[1:]) != (c + 1, ho, wo):
+        acc, n = now, weight
+    else:
+        m = torch.zeros_like(cur[:, :2]) if motion is None else finite_motion(motion.to(cur.dtype))
+        scale = torch.tensor([wo / w, ho / h], dtype=cur.dtype, device=cur.device).view(1, 2, 1, 1)
+        warped, on = warp_previous_output(previous.to(cur.dtype), _gather(m, index, out_size), scale, mode="bilinear")
+        # surfaces follow the filter's reprojection; the background (camera motion only) always may
+        keep = on * torch.where(_gather(hit, index, out_size) > 0, _gather(valid.to(cur.dtype), index, out_size),
+                                torch.ones_like(weight))
+        n = keep * warped[:, -1:].clamp(0, MAX_COUNT) + weight
+        lo, hi = box_bounds(_ycocg(cur), 1, box_sigma, torch.ones_like(hit))
+        prev = _rgb(torch.minimum(torch.maximum(_ycocg(warped[:, :-1]), _gather(lo, index, out_size)),
+                                  _gather(hi, index, out_size)))
+        a = torch.maximum(weight / n.clamp_min(1e-6), alpha * weight)
+        acc = prev + a * (now - prev)
+    k = len(illuminations)
+    out = acc[:, 3 * k: 3 * k + 3]
+    for j, illum in enumerate(illuminations):
+        # background illumination is the colour seen: take the surface's neighbours' so a silhouette does not mix it in
+        filled = torch.where(hit > 0, illum, box_mean(illum, 1, hit))
+        out = out + to_output_size(filled, out_size, jitter) * acc[:, 3 * j: 3 * j + 3]
+    return out.clamp_min(0), torch.cat([acc, n], 1)

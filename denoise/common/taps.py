@@ -51,9 +51,13 @@ def box_clamp(value: Tensor, ref: Tensor, radius: int, sigma_scale, weight: Tens
     """Clamp ``value`` into mean +- sigma_scale * std of ``ref`` over the (2r+1)^2 box (``weight``: valid taps),
     per channel; the box always holds ``ref`` itself, so a pixel on an edge (outside its neighbourhood's
     mean +- k sigma) is not pulled towards its neighbours when value == ref. ReLAX's history clamp and TAA use it."""
+    lo, hi = box_bounds(ref, radius, sigma_scale, weight)
+    return torch.minimum(torch.maximum(value, lo), hi)
+
+
+def box_bounds(ref: Tensor, radius: int, sigma_scale, weight: Tensor) -> tuple[Tensor, Tensor]:
+    """The box of :func:`box_clamp`: (lo, hi) = mean -+ sigma_scale * std of ``ref``, widened to hold ``ref``."""
     m1 = box_mean(ref, radius, weight)
     m2 = box_mean(ref * ref, radius, weight)
     sigma = torch.sqrt((m2 - m1 * m1).clamp_min(0) + 1e-12)
-    lo = torch.minimum(m1 - sigma_scale * sigma, ref)
-    hi = torch.maximum(m1 + sigma_scale * sigma, ref)
-    return torch.minimum(torch.maximum(value, lo), hi)
+    return torch.minimum(m1 - sigma_scale * sigma, ref), torch.maximum(m1 + sigma_scale * sigma, ref)

@@ -9,6 +9,11 @@ from torch import Tensor
 from rtdenoise.camera import pixel_centres
 
 
+def upscales(x: Tensor, output_size: tuple[int, int] | None) -> bool:
+    """Whether ``output_size`` (W, H) differs from the size of ``x`` (B, C, H, W)."""
+    return output_size is not None and tuple(output_size) != (x.shape[-1], x.shape[-2])
+
+
 def to_output_size(x: Tensor, output_size: tuple[int, int] | None, jitter: Tensor | None = None) -> Tensor:
     """Bicubic resampling of (B, C, h, w) to output_size (W, H), jitter-aware; identity at equal size.
 

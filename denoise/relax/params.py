@@ -63,6 +63,9 @@ class RelaxParams(ParamsBase):
     supersample_factors: bool = setting(True, "remodulate with the factors and emission accumulated over frames "
                                         "(their pixel-area average under jitter) instead of this frame's sample",
                                         "this project (NRD: this frame's, set false)")
+    factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size (TAAU-style "
+                                      "nearest-sample weights) and remodulate there; false: at input size, then the "
+                                      "bicubic upsample of the colour", "this project (denoise/common/remodulation.py)")
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
     radius_reference_height: int = setting(1080, "NRD's pixel radii (pre-pass radii, history-fix stride) are meant for "
@@ -84,7 +87,9 @@ class RelaxState:
     specular: Tensor | None  # None when the scene has no specular signal
     prev: PrevGeometry
     # (B, 4-10, H, W) supersampled remodulation factors: diffuse factor, specular factor (when the scene has
-    # specular), emission (when it has emission), their frame count; None when supersample_factors is off
+    # specular), emission (when it has emission), their frame count; None when supersample_factors is off.
+    # Upscaling with factors_at_output: (B, 7 or 10, H_out, W_out), diffuse [specular] factor (0 on background),
+    # emission (the colour seen on background), the summed sample weight
     factors: Tensor | None = None
 
 

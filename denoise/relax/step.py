@@ -9,12 +9,12 @@ from rtdenoise.frame import Frame
 
 from ..common.inputs import output_size
 from ..common.precision import storer
-from ..common.remodulation import supersample_factors
+from ..common.remodulation import remodulate_upscaled, supersample_factors
 from ..common.reproject import PrevGeometry
-from ..common.upsample import to_output_size
+from ..common.upsample import to_output_size, upscales
 from .anti_firefly import anti_firefly
 from .atrous import relax_atrous, variance_of, young_spatial_mean
-from .demodulate import Signals, factors_of, remodulate, split, with_factors
+from .demodulate import DEMOD_EPS, Signals, factors_of, remodulate, split, with_factors
 from .history_clamp import history_clamp
 from .history_fix import history_fix
 from .params import RelaxParams, RelaxState, pixel_radius
@@ -99,15 +99,24 @@ def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, para
     (d_pack, d_out), spec_res = outs[0], outs[1]
     s_out = None if spec_res is None else spec_res[1]
     factors = factor_state = None
-    if params.supersample_factors:
-        # the reprojection confidence from the diffuse history length: h = conf (h_prev + 1) + (1 - conf), h_prev >= 1
-        valid = (d_pack[:, 8:9] - 1).clamp(0, 1)
-        factors, factor_state = supersample_factors(factors_of(s), prev_factors, frame.motion, valid, g.hit,
-                                                    params.factor_alpha, params.factor_box_sigma)
-    out = remodulate(d_out, s_out, s if factors is None else with_factors(s, factors))
+    size = output_size(frame)
+    # the reprojection confidence from the diffuse history length: h = conf (h_prev + 1) + (1 - conf), h_prev >= 1
+    valid = (d_pack[:, 8:9] - 1).clamp(0, 1)
+    if params.supersample_factors and params.factors_at_output and upscales(s.color, size):
+        out, factor_state = remodulate_upscaled(
+            [d_out] + ([] if s_out is None else [s_out]),
+            [s.diffuse_factor] + ([] if s_out is None else [s.specular_factor]), s.emission, s.color, g.hit,
+            DEMOD_EPS, prev_factors, frame.motion, valid, frame.jitter, size, params.factor_alpha,
+            params.factor_box_sigma)
+    else:
+        if params.supersample_factors:
+            factors, factor_state = supersample_factors(factors_of(s), prev_factors, frame.motion, valid, g.hit,
+                                                        params.factor_alpha, params.factor_box_sigma)
+        out = remodulate(d_out, s_out, s if factors is None else with_factors(s, factors))
+        out = to_output_size(out, size, frame.jitter)
     store = storer(s.dtype)
     # the history fed back is the clamped temporal result, not the a-trous output (NRD)
     new_state = RelaxState(store(d_pack), None if spec_res is None else store(spec_res[0]),
                            PrevGeometry.of(g, frame.jitter, frame.camera, store),
                            None if factor_state is None else store(factor_state))
-    return store(to_output_size(out, output_size(frame), frame.jitter)), new_state
+    return store(out), new_state

@@ -49,6 +49,9 @@ class SVGFParams(ParamsBase):
                                         "pixel-area average under jitter) instead of this frame's sample",
                                         "this project (paper/Falcor: this frame's, set false; "
                                         "denoise/common/remodulation.py)")
+    factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size (TAAU-style "
+                                      "nearest-sample weights) and remodulate there; false: at input size, then the "
+                                      "bicubic upsample of the colour", "this project (denoise/common/remodulation.py)")
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))
@@ -68,12 +71,14 @@ class SVGFParams(ParamsBase):
 
 @dataclass
 class SVGFState:
-    """What SVGF carries from frame to frame (all at input size, storage dtype)."""
+    """What SVGF carries from frame to frame (at input size, the upscaled factors at output size; storage dtype)."""
 
     illumination: Tensor  # (B, 3, H, W) demodulated colour history (the feedback a-trous level)
     moments: Tensor  # (B, 2, H, W) temporally integrated (L, L^2) of the new samples' luminance
     history: Tensor  # (B, 1, H, W) history length h
     prev: PrevGeometry
     # (B, 7 or 4, H, W) supersampled remodulation factors: albedo factor 0:3, emission 3:6 when the scene has it,
-    # then their frame count (denoise/common/remodulation.py); None when supersample_factors is off
+    # then their frame count (denoise/common/remodulation.py); None when supersample_factors is off. Upscaling
+    # with factors_at_output: (B, 7, H_out, W_out), albedo factor (0 on background), emission (the colour seen on
+    # background), the summed sample weight
     factors: Tensor | None = None

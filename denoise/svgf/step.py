@@ -8,9 +8,9 @@ from rtdenoise.frame import Frame
 
 from ..common.inputs import Prepared, factors_of, output_size, prepare, with_factors
 from ..common.precision import storer
-from ..common.remodulation import supersample_factors
+from ..common.remodulation import remodulate_upscaled, supersample_factors
 from ..common.reproject import PrevGeometry
-from ..common.upsample import to_output_size
+from ..common.upsample import to_output_size, upscales
 from .atrous import atrous
 from .filter_moments import estimate_variance
 from .modulate import modulate
@@ -43,13 +43,27 @@ def step(frame: Frame, state: SVGFState | None, params: SVGFParams) -> tuple[Ten
     illum, moments, h, _, conf = temporal_accumulate(frame, prep, state, params)
     illum, variance = estimate_variance(illum, moments, h, prep.guide, params)
     filtered, feedback = atrous(illum, variance, prep.guide, params, params.levels, params.feedback_level)
-    factors, factor_state = remodulation_factors(frame, prep, state, conf, params)
-    out = modulate(filtered, prep if factors is None else with_factors(prep, factors), params.albedo_eps)
+    out, factor_state = remodulated_output(frame, prep, filtered, state, conf, params)
     store = storer(prep.dtype)
     new_state = SVGFState(store(feedback), store(moments), store(h),
                           PrevGeometry.of(prep.guide, frame.jitter, frame.camera, store),
                           None if factor_state is None else store(factor_state))
-    return store(to_output_size(out, output_size(frame), frame.jitter)), new_state
+    return store(out), new_state
+
+
+def remodulated_output(frame: Frame, prep: Prepared, filtered: Tensor, state, conf: Tensor, params
+                       ) -> tuple[Tensor, Tensor | None]:
+    """The filtered illumination remodulated at output size, and the factors' new state (None without
+    ``supersample_factors``). Upscaling with supersampled factors, they are accumulated at output size
+    (:func:`remodulate_upscaled`); otherwise at input size, then the jitter-aware bicubic. Shared with A-SVGF."""
+    size = output_size(frame)
+    if params.supersample_factors and params.factors_at_output and upscales(prep.color, size):
+        return remodulate_upscaled([filtered], [prep.factor], prep.emission, prep.color, prep.guide.hit,
+                                   params.albedo_eps, None if state is None else state.factors, frame.motion, conf,
+                                   frame.jitter, size, params.factor_alpha, params.factor_box_sigma)
+    factors, factor_state = remodulation_factors(frame, prep, state, conf, params)
+    out = modulate(filtered, prep if factors is None else with_factors(prep, factors), params.albedo_eps)
+    return to_output_size(out, size, frame.jitter), factor_state
 
 
 def remodulation_factors(frame: Frame, prep: Prepared, state, conf: Tensor, params
