@@ -190,3 +190,30 @@ def test_upscaled_factors_start_afresh_where_the_history_is_rejected(seq_x2):
     _, st2 = remodulate_upscaled(*args, st, torch.zeros_like(f.motion), torch.ones_like(hit), f.jitter, (64, 64),
                                  0.1, 1.0)
     assert torch.allclose(st2[:, 6:][surface], 2 * weight[surface], atol=1e-5)
+
+
+@pytest.mark.parametrize("method", TEMPORAL)
+def test_upscaled_factors_pass_gradients_and_hold_in_half_precision(method, seq_x2):
+    """The factors' knobs get finite, nonzero gradients through 3 upscaled frames (BPTT through the output-size
+    state), and float16 / bfloat16 frames give finite outputs within 30 dB of float32."""
+    frames = []
+    for i in range(3):
+        f = seq_x2.frame(i, channels=Denoiser(method).channels(seq_x2))
+        f.extras = seq_x2.frame_extras()
+        frames.append(f)
+    refs = [seq_x2.reference(i).color for i in range(3)]
+    params = dataclasses.replace(Denoiser(method).impl.Params(), factor_alpha=torch.tensor(0.6),
+                                 factor_box_sigma=torch.tensor(1.5))
+    d = Denoiser(method, params)
+    outs, _ = d(frames)
+    sum(((o / (1 + o) - r / (1 + r)) ** 2).mean() for o, r in zip(outs, refs)).backward()
+    for k in ("factor_alpha", "factor_box_sigma"):
+        g = d.knobs[k].grad
+        assert g is not None and torch.isfinite(g) and float(g.abs()) > 0, f"{method}: {k} gradient {g}"
+    with torch.no_grad():
+        full = [o for o in Denoiser(method)(frames)[0]]
+        for dtype in (torch.float16, torch.bfloat16):
+            low, _ = Denoiser(method)([dataclasses.replace(f.to(dtype=dtype), extras=f.extras) for f in frames])
+            for a, b in zip(low, full):
+                assert a.shape == b.shape and torch.isfinite(a).all()
+                assert float(psnr(a.float(), b)) > 30, f"{method} {dtype}: {float(psnr(a.float(), b)):.1f} dB from fp32"

@@ -1,16 +1,20 @@
 method: asvgf
 params:
   alpha_color: 0.05
-  alpha_moments: 0.411057
-  sigma_l: 3.513593
-  sigma_z: 4.852787
-  sigma_n: 18.1186
+  alpha_moments: 0.3783915
+  sigma_l: 3.516589
+  sigma_z: 4.814604
+  sigma_n: 17.96138
   depth_tolerance: 10.0
   normal_tolerance: 16.0
+  factor_alpha: 0.1
+  factor_box_sigma: 1.050553
   symmetric_luminance_weight: true
   levels: 5
   feedback_level: -1
   variance_of_mean: true
+  supersample_factors: true
+  factors_at_output: true
   max_history: 32
   variance_history: 4
   spatial_filters_color: false
@@ -33,6 +37,7 @@ tuning:
   learned:
   - alpha_color
   - alpha_moments
+  - factor_box_sigma
   - gradient_tolerance
   - history_shrink_power
   - sigma_l
@@ -60,309 +65,312 @@ tuning:
     history_shrink_power:
     - 0.0
     - 50.0
+    factor_box_sigma:
+    - 0.0
+    - 15.0
   validation:
     default:
       diffuse_box_x1:
-        psnr: 27.162497878074646
-        ssim: 0.8635322824120522
-        relmse: 0.023824461561162025
-        temporal: 0.020353240643938383
+        psnr: 30.49621868133545
+        ssim: 0.8780391067266464
+        relmse: 0.04396485607139766
+        temporal: 0.01791893591483434
       glossy_gallery_x1:
-        psnr: 22.865633130073547
-        ssim: 0.817533615976572
-        relmse: 0.15770792635157704
-        temporal: 0.046690705915292105
+        psnr: 24.74188756942749
+        ssim: 0.8466082401573658
+        relmse: 0.28871199022978544
+        temporal: 0.030014865969618162
       mirror_glass_x1:
-        psnr: 24.354650139808655
-        ssim: 0.6138305850327015
-        relmse: 0.1292552426457405
-        temporal: 0.037124838680028915
+        psnr: 25.520517230033875
+        ssim: 0.6240029372274876
+        relmse: 0.14134366298094392
+        temporal: 0.03531540719171365
       small_lights_x1:
-        psnr: 27.18732249736786
-        ssim: 0.756855983287096
-        relmse: 0.049363501253537834
-        temporal: 0.024343785891930262
+        psnr: 27.31669318675995
+        ssim: 0.759305577725172
+        relmse: 53.09506039903499
+        temporal: 0.02415458597242832
       disocclusion_x1:
-        psnr: 18.3372563123703
-        ssim: 0.5178611520677805
-        relmse: 0.21025578398257494
-        temporal: 0.09887957473595937
+        psnr: 24.984577417373657
+        ssim: 0.6881963424384594
+        relmse: 0.7095708618871868
+        temporal: 0.036569762602448465
       light_switch_x1:
-        psnr: 26.75243890285492
-        ssim: 0.8082618936896324
-        relmse: 0.037026723322924227
-        temporal: 0.023815583437681198
+        psnr: 28.54286754131317
+        ssim: 0.814307164400816
+        relmse: 0.12617601081728935
+        temporal: 0.022100588182608287
     tuned:
       diffuse_box_x1:
-        psnr: 27.181642055511475
-        ssim: 0.8731588497757912
-        relmse: 0.023426928382832557
-        temporal: 0.019515828664104142
+        psnr: 30.534013748168945
+        ssim: 0.8874456845223904
+        relmse: 0.04381052509415895
+        temporal: 0.017081217467784883
       glossy_gallery_x1:
-        psnr: 22.688412308692932
-        ssim: 0.8195062726736069
-        relmse: 0.17622939124703407
-        temporal: 0.04295402492086093
+        psnr: 24.472970128059387
+        ssim: 0.8489459045231342
+        relmse: 0.3074891329742968
+        temporal: 0.026159632951021194
       mirror_glass_x1:
-        psnr: 24.63399302959442
-        ssim: 0.6296554617583752
-        relmse: 0.09422097075730562
-        temporal: 0.035719578216473265
+        psnr: 25.871163725852966
+        ssim: 0.6401058174669743
+        relmse: 0.10724060609936714
+        temporal: 0.03382556401193142
       small_lights_x1:
-        psnr: 27.83287274837494
-        ssim: 0.7755280286073685
-        relmse: 0.032631814829073846
-        temporal: 0.021825664614637693
+        psnr: 27.993053317070007
+        ssim: 0.7778876349329948
+        relmse: 55.09417577646673
+        temporal: 0.021626380955179533
       disocclusion_x1:
-        psnr: 18.335943818092346
-        ssim: 0.5216342378407717
-        relmse: 0.20957711525261402
-        temporal: 0.0984942709406217
+        psnr: 24.985693335533142
+        ssim: 0.6913655810058117
+        relmse: 0.7061180858872831
+        temporal: 0.03613004696865876
       light_switch_x1:
-        psnr: 26.63833713531494
-        ssim: 0.8139467388391495
-        relmse: 0.038386198168154806
-        temporal: 0.022823639586567877
+        psnr: 28.358614563941956
+        ssim: 0.8204852938652039
+        relmse: 0.12551052728667855
+        temporal: 0.02107905298471451
   history:
   - step: 1
-    loss: 0.03237755596637726
+    loss: 0.03215140476822853
     skipped: false
   - step: 2
-    loss: 0.026930199936032295
+    loss: 0.025922328233718872
     skipped: false
   - step: 3
-    loss: 0.07216737419366837
+    loss: 0.07105660438537598
     skipped: false
   - step: 4
-    loss: 0.026823047548532486
+    loss: 0.025812262669205666
     skipped: false
   - step: 5
-    loss: 0.038573555648326874
+    loss: 0.03196854889392853
     skipped: false
   - step: 6
-    loss: 0.024958984926342964
+    loss: 0.022482646629214287
     skipped: false
   - step: 7
-    loss: 0.038244280964136124
+    loss: 0.03124920092523098
     skipped: false
   - step: 8
-    loss: 0.04710164666175842
+    loss: 0.04562049359083176
     skipped: false
   - step: 9
-    loss: 0.02769842930138111
+    loss: 0.02337307296693325
     skipped: false
   - step: 10
-    loss: 0.030680187046527863
+    loss: 0.026689374819397926
     skipped: false
   - step: 11
-    loss: 0.02833314798772335
+    loss: 0.023907030001282692
     skipped: false
   - step: 12
-    loss: 0.0342002809047699
+    loss: 0.031611669808626175
     skipped: false
   - step: 13
-    loss: 0.08693542331457138
+    loss: 0.049816329032182693
     skipped: false
   - step: 14
-    loss: 0.024868417531251907
+    loss: 0.022373974323272705
     skipped: false
   - step: 15
-    loss: 0.03267835080623627
+    loss: 0.028573371469974518
     skipped: false
   - step: 16
-    loss: 0.02486361190676689
+    loss: 0.022357957437634468
     skipped: false
   - step: 17
-    loss: 0.03956621140241623
+    loss: 0.03236109018325806
     skipped: false
   - step: 18
-    loss: 0.029855430126190186
+    loss: 0.029390303418040276
     skipped: false
   - step: 19
-    loss: 0.027640700340270996
+    loss: 0.02330823615193367
     skipped: false
   - step: 20
-    loss: 0.027690697461366653
+    loss: 0.025288444012403488
     skipped: false
   - step: 21
-    loss: 0.032776184380054474
+    loss: 0.03260147199034691
     skipped: false
   - step: 22
-    loss: 0.04678088054060936
+    loss: 0.04532650113105774
     skipped: false
   - step: 23
-    loss: 0.0621320977807045
+    loss: 0.06103619188070297
     skipped: false
   - step: 24
-    loss: 0.02687160298228264
+    loss: 0.02584056369960308
     skipped: false
   - step: 25
-    loss: 0.04862377047538757
+    loss: 0.03949630632996559
     skipped: false
   - step: 26
-    loss: 0.03366861864924431
+    loss: 0.030994175001978874
     skipped: false
   - step: 27
-    loss: 0.03098229318857193
+    loss: 0.02671229839324951
     skipped: false
   - step: 28
-    loss: 0.0378517284989357
+    loss: 0.031199613586068153
     skipped: false
   - step: 29
-    loss: 0.037837859243154526
+    loss: 0.031186915934085846
     skipped: false
   - step: 30
-    loss: 0.04639910161495209
+    loss: 0.04488356038928032
     skipped: false
   - step: 31
-    loss: 0.02448863536119461
+    loss: 0.021989380940794945
     skipped: false
   - step: 32
-    loss: 0.047455038875341415
+    loss: 0.042537420988082886
     skipped: false
   - step: 33
-    loss: 0.03771882876753807
+    loss: 0.031083039939403534
     skipped: false
   - step: 34
-    loss: 0.0316506028175354
+    loss: 0.03145856410264969
     skipped: false
   - step: 35
-    loss: 0.03221841901540756
+    loss: 0.028088266029953957
     skipped: false
   - step: 36
-    loss: 0.02661222033202648
+    loss: 0.025555098429322243
     skipped: false
   - step: 37
-    loss: 0.0321924164891243
+    loss: 0.028058497235178947
     skipped: false
   - step: 38
-    loss: 0.0316050760447979
+    loss: 0.03141303360462189
     skipped: false
   - step: 39
-    loss: 0.026525534689426422
+    loss: 0.025458810850977898
     skipped: false
   - step: 40
-    loss: 0.039073627442121506
+    loss: 0.03031383454799652
     skipped: false
   - step: 41
-    loss: 0.03015761822462082
+    loss: 0.026087932288646698
     skipped: false
   - step: 42
-    loss: 0.03760099783539772
+    loss: 0.030941525474190712
     skipped: false
   - step: 43
-    loss: 0.03399192914366722
+    loss: 0.03149189054965973
     skipped: false
   - step: 44
-    loss: 0.06229868531227112
+    loss: 0.06122966483235359
     skipped: false
   - step: 45
-    loss: 0.03396730124950409
+    loss: 0.03145185485482216
     skipped: false
   - step: 46
-    loss: 0.027556000277400017
+    loss: 0.02514711208641529
     skipped: false
   - step: 47
-    loss: 0.025778159499168396
+    loss: 0.024439066648483276
     skipped: false
   - step: 48
-    loss: 0.03330797329545021
+    loss: 0.030624262988567352
     skipped: false
   - step: 49
-    loss: 0.030060812830924988
+    loss: 0.029699048027396202
     skipped: false
   - step: 50
-    loss: 0.08696635067462921
+    loss: 0.04976501688361168
     skipped: false
   - step: 51
-    loss: 0.03078390844166279
+    loss: 0.02650546096265316
     skipped: false
   - step: 52
-    loss: 0.04884296655654907
+    loss: 0.039675548672676086
     skipped: false
   - step: 53
-    loss: 0.03796781972050667
+    loss: 0.029349926859140396
     skipped: false
   - step: 54
-    loss: 0.029087316244840622
+    loss: 0.024716677144169807
     skipped: false
   - step: 55
-    loss: 0.038978781551122665
+    loss: 0.030188672244548798
     skipped: false
   - step: 56
-    loss: 0.03800128400325775
+    loss: 0.029379818588495255
     skipped: false
   - step: 57
-    loss: 0.06217259168624878
+    loss: 0.06110765412449837
     skipped: false
   - step: 58
-    loss: 0.02671794965863228
+    loss: 0.02562483586370945
     skipped: false
   - step: 59
-    loss: 0.04650349169969559
+    loss: 0.04500408098101616
     skipped: false
   - step: 60
-    loss: 0.032196152955293655
+    loss: 0.028338409960269928
     skipped: false
   - step: 61
-    loss: 0.05053533986210823
+    loss: 0.040683526545763016
     skipped: false
   - step: 62
-    loss: 0.02491610497236252
+    loss: 0.022384464740753174
     skipped: false
   - step: 63
-    loss: 0.038971059024333954
+    loss: 0.030160212889313698
     skipped: false
   - step: 64
-    loss: 0.029751526191830635
+    loss: 0.02920689433813095
     skipped: false
   - step: 65
-    loss: 0.03896057605743408
+    loss: 0.03014739416539669
     skipped: false
   - step: 66
-    loss: 0.04625050351023674
+    loss: 0.04471812769770622
     skipped: false
   - step: 67
-    loss: 0.04624535143375397
+    loss: 0.04471476003527641
     skipped: false
   - step: 68
-    loss: 0.04651428014039993
+    loss: 0.04500330239534378
     skipped: false
   - step: 69
-    loss: 0.031309470534324646
+    loss: 0.031121470034122467
     skipped: false
   - step: 70
-    loss: 0.0379183255136013
+    loss: 0.029287904500961304
     skipped: false
   - step: 71
-    loss: 0.037553299218416214
+    loss: 0.030835432931780815
     skipped: false
   - step: 72
-    loss: 0.04991466924548149
+    loss: 0.04468054324388504
     skipped: false
   - step: 73
-    loss: 0.03748771548271179
+    loss: 0.030790656805038452
     skipped: false
   - step: 74
-    loss: 0.08629880100488663
+    loss: 0.04855586960911751
     skipped: false
   - step: 75
-    loss: 0.03258613497018814
+    loss: 0.03238566964864731
     skipped: false
   - step: 76
-    loss: 0.03751561790704727
+    loss: 0.029165418818593025
     skipped: false
   - step: 77
-    loss: 0.04627174884080887
+    loss: 0.04475343972444534
     skipped: false
   - step: 78
-    loss: 0.02632419392466545
+    loss: 0.025266272947192192
     skipped: false
   - step: 79
-    loss: 0.03214744105935097
+    loss: 0.029476385563611984
     skipped: false
   - step: 80
-    loss: 0.024554826319217682
+    loss: 0.02202650159597397
     skipped: false
   config:
     method: asvgf
@@ -374,6 +382,7 @@ tuning:
     - sigma_n
     - gradient_tolerance
     - history_shrink_power
+    - factor_box_sigma
     bounds: {}
     init: null
     settings:

@@ -1,11 +1,13 @@
 method: relax
 params:
-  phi_luminance_diffuse: 3.422712
-  phi_luminance_specular: 2.585438
-  lobe_angle_fraction: 0.6860141
-  roughness_fraction: 0.0813065
-  depth_threshold: 0.001438989
+  phi_luminance_diffuse: 2.115032
+  phi_luminance_specular: 2.33559
+  lobe_angle_fraction: 0.5902739
+  roughness_fraction: 0.2515527
+  depth_threshold: 0.005682556
   clamp_sigma_scale: 2.0
+  factor_alpha: 0.1
+  factor_box_sigma: 1.042532
   min_hit_distance_weight: 0.1
   depth_tolerance: 10.0
   normal_tolerance: 16.0
@@ -14,13 +16,16 @@ params:
   fast_history_frames: 6
   history_fix_frames: 3
   history_fix_stride: 14.0
-  prepass_radius_diffuse: 30.0
-  prepass_radius_specular: 50.0
+  prepass_radius_diffuse: 0.0
+  prepass_radius_specular: 0.0
   atrous_iterations: 5
   symmetric_luminance_weight: true
+  young_spatial_frames: 1
   anti_firefly: false
   virtual_motion: true
   lobe_angle_slack_deg: 0.15
+  supersample_factors: true
+  factors_at_output: true
   temperature: 0.0
   fallback_3x3: true
   radius_reference_height: 1080
@@ -30,6 +35,7 @@ tuning:
   learned:
   - clamp_sigma_scale
   - depth_threshold
+  - factor_box_sigma
   - lobe_angle_fraction
   - phi_luminance_diffuse
   - phi_luminance_specular
@@ -53,309 +59,312 @@ tuning:
     clamp_sigma_scale:
     - 0.5
     - 10.0
+    factor_box_sigma:
+    - 0.0
+    - 15.0
   validation:
     default:
       diffuse_box_x1:
-        psnr: 27.16598880290985
-        ssim: 0.8859796412289143
-        relmse: 0.02320046885870397
-        temporal: 0.017629640673597655
+        psnr: 30.548150181770325
+        ssim: 0.9001476429402828
+        relmse: 0.0439814401906915
+        temporal: 0.01525388037165006
       glossy_gallery_x1:
-        psnr: 22.837656140327454
-        ssim: 0.8276576735079288
-        relmse: 0.18758644675835967
-        temporal: 0.041941637297471364
+        psnr: 24.69030511379242
+        ssim: 0.858337577432394
+        relmse: 0.3239141134545207
+        temporal: 0.026373004044095674
       mirror_glass_x1:
-        psnr: 24.227290153503418
-        ssim: 0.6403220221400261
-        relmse: 0.14269087417051196
-        temporal: 0.03549598852793376
+        psnr: 25.929958701133728
+        ssim: 0.6619334854185581
+        relmse: 0.1118706064298749
+        temporal: 0.03236931065718333
       small_lights_x1:
-        psnr: 27.945461630821228
-        ssim: 0.7862809337675571
-        relmse: 0.03436547296587378
-        temporal: 0.021023522441585858
+        psnr: 28.27046048641205
+        ssim: 0.7918576300144196
+        relmse: 53.0725267957896
+        temporal: 0.020977443705002468
       disocclusion_x1:
-        psnr: 18.800180792808533
-        ssim: 0.533662935718894
-        relmse: 0.17275989707559347
-        temporal: 0.09080907131234804
+        psnr: 24.634103655815125
+        ssim: 0.6949387192726135
+        relmse: 0.7142135933972895
+        temporal: 0.036072054877877235
       light_switch_x1:
-        psnr: 22.43752408027649
-        ssim: 0.7426433376967907
-        relmse: 0.3637717976234853
-        temporal: 0.03058018597463767
+        psnr: 23.45379114151001
+        ssim: 0.753046415746212
+        relmse: 0.4600762228947133
+        temporal: 0.028473283847173056
     tuned:
       diffuse_box_x1:
-        psnr: 27.19094693660736
-        ssim: 0.8878744877874851
-        relmse: 0.02335936122108251
-        temporal: 0.017343525774776936
+        psnr: 30.5449081659317
+        ssim: 0.9006792604923248
+        relmse: 0.044093030504882336
+        temporal: 0.015185550351937612
       glossy_gallery_x1:
-        psnr: 22.79020357131958
-        ssim: 0.8255954012274742
-        relmse: 0.19432947551831603
-        temporal: 0.04152638887365659
+        psnr: 24.670665740966797
+        ssim: 0.8578980341553688
+        relmse: 0.32682121731340885
+        temporal: 0.026276994744936624
       mirror_glass_x1:
-        psnr: 24.303182005882263
-        ssim: 0.6463934257626534
-        relmse: 0.13614924577996135
-        temporal: 0.03476101470490297
+        psnr: 25.965222120285034
+        ssim: 0.6646792441606522
+        relmse: 0.11020051641389728
+        temporal: 0.032117120921611786
       small_lights_x1:
-        psnr: 27.949251890182495
-        ssim: 0.789445023983717
-        relmse: 0.03452746127732098
-        temporal: 0.02069402374327183
+        psnr: 28.27729058265686
+        ssim: 0.793894674628973
+        relmse: 54.76444145361893
+        temporal: 0.02077165717879931
       disocclusion_x1:
-        psnr: 18.810587167739868
-        ssim: 0.5347727984189987
-        relmse: 0.1728086182847619
-        temporal: 0.09069153070449829
+        psnr: 24.635613799095154
+        ssim: 0.6952260658144951
+        relmse: 0.7112939548678696
+        temporal: 0.03602893464267254
       light_switch_x1:
-        psnr: 22.558522820472717
-        ssim: 0.7486730180680752
-        relmse: 0.3266554648289457
-        temporal: 0.02984513305127621
+        psnr: 23.4337215423584
+        ssim: 0.7546569816768169
+        relmse: 0.45917346118949354
+        temporal: 0.028333591048916182
   history:
   - step: 1
-    loss: 0.03512987494468689
+    loss: 0.03222404047846794
     skipped: false
   - step: 2
-    loss: 0.026562783867120743
+    loss: 0.02547295391559601
     skipped: false
   - step: 3
-    loss: 0.07294520735740662
+    loss: 0.07031399011611938
     skipped: false
   - step: 4
-    loss: 0.02654930017888546
+    loss: 0.02544092759490013
     skipped: false
   - step: 5
-    loss: 0.03732740879058838
+    loss: 0.03078523650765419
     skipped: false
   - step: 6
-    loss: 0.02480846270918846
+    loss: 0.0221090167760849
     skipped: false
   - step: 7
-    loss: 0.037030842155218124
+    loss: 0.030287066474556923
     skipped: false
   - step: 8
-    loss: 0.04875946044921875
+    loss: 0.04443107545375824
     skipped: false
   - step: 9
-    loss: 0.027194160968065262
+    loss: 0.023123040795326233
     skipped: false
   - step: 10
-    loss: 0.030550241470336914
+    loss: 0.027202749624848366
     skipped: false
   - step: 11
-    loss: 0.027970075607299805
+    loss: 0.023892732337117195
     skipped: false
   - step: 12
-    loss: 0.03378443419933319
+    loss: 0.03090900182723999
     skipped: false
   - step: 13
-    loss: 0.07999264448881149
+    loss: 0.05065217241644859
     skipped: false
   - step: 14
-    loss: 0.02472202107310295
+    loss: 0.022097887471318245
     skipped: false
   - step: 15
-    loss: 0.03107834979891777
+    loss: 0.027804231271147728
     skipped: false
   - step: 16
-    loss: 0.024708973243832588
+    loss: 0.022095870226621628
     skipped: false
   - step: 17
-    loss: 0.0392976775765419
+    loss: 0.03218325972557068
     skipped: false
   - step: 18
-    loss: 0.02962936833500862
+    loss: 0.029434164986014366
     skipped: false
   - step: 19
-    loss: 0.027247153222560883
+    loss: 0.023097332566976547
     skipped: false
   - step: 20
-    loss: 0.028185512870550156
+    loss: 0.025047559291124344
     skipped: false
   - step: 21
-    loss: 0.03708162158727646
+    loss: 0.03248123824596405
     skipped: false
   - step: 22
-    loss: 0.048604924231767654
+    loss: 0.044869523495435715
     skipped: false
   - step: 23
-    loss: 0.06303651630878448
+    loss: 0.06003802642226219
     skipped: false
   - step: 24
-    loss: 0.02712508663535118
+    loss: 0.026165904477238655
     skipped: false
   - step: 25
-    loss: 0.04879767820239067
+    loss: 0.0394819937646389
     skipped: false
   - step: 26
-    loss: 0.033800363540649414
+    loss: 0.030767938122153282
     skipped: false
   - step: 27
-    loss: 0.03135259449481964
+    loss: 0.027582835406064987
     skipped: false
   - step: 28
-    loss: 0.0372869111597538
+    loss: 0.030754754319787025
     skipped: false
   - step: 29
-    loss: 0.03728647530078888
+    loss: 0.03075883351266384
     skipped: false
   - step: 30
-    loss: 0.04836461693048477
+    loss: 0.04411788284778595
     skipped: false
   - step: 31
-    loss: 0.024475114420056343
+    loss: 0.021924519911408424
     skipped: false
   - step: 32
-    loss: 0.04683612287044525
+    loss: 0.04235074296593666
     skipped: false
   - step: 33
-    loss: 0.0372387059032917
+    loss: 0.030606327578425407
     skipped: false
   - step: 34
-    loss: 0.03528488427400589
+    loss: 0.032056815922260284
     skipped: false
   - step: 35
-    loss: 0.03112139366567135
+    loss: 0.02777058258652687
     skipped: false
   - step: 36
-    loss: 0.027254216372966766
+    loss: 0.026100661605596542
     skipped: false
   - step: 37
-    loss: 0.031116357073187828
+    loss: 0.027760693803429604
     skipped: false
   - step: 38
-    loss: 0.03527747467160225
+    loss: 0.032082974910736084
     skipped: false
   - step: 39
-    loss: 0.027244895696640015
+    loss: 0.02609080635011196
     skipped: false
   - step: 40
-    loss: 0.03795495256781578
+    loss: 0.030048010870814323
     skipped: false
   - step: 41
-    loss: 0.030588209629058838
+    loss: 0.02702772617340088
     skipped: false
   - step: 42
-    loss: 0.03723030164837837
+    loss: 0.03057611733675003
     skipped: false
   - step: 43
-    loss: 0.03492891788482666
+    loss: 0.03129962831735611
     skipped: false
   - step: 44
-    loss: 0.06305897235870361
+    loss: 0.06016935035586357
     skipped: false
   - step: 45
-    loss: 0.034931689500808716
+    loss: 0.031292859464883804
     skipped: false
   - step: 46
-    loss: 0.02817707508802414
+    loss: 0.025027966126799583
     skipped: false
   - step: 47
-    loss: 0.026735184714198112
+    loss: 0.024422189220786095
     skipped: false
   - step: 48
-    loss: 0.033839479088783264
+    loss: 0.030781522393226624
     skipped: false
   - step: 49
-    loss: 0.029745958745479584
+    loss: 0.029651258140802383
     skipped: false
   - step: 50
-    loss: 0.07998104393482208
+    loss: 0.050573017448186874
     skipped: false
   - step: 51
-    loss: 0.03132883086800575
+    loss: 0.027618668973445892
     skipped: false
   - step: 52
-    loss: 0.04871315509080887
+    loss: 0.03960060700774193
     skipped: false
   - step: 53
-    loss: 0.03710360825061798
+    loss: 0.029155824333429337
     skipped: false
   - step: 54
-    loss: 0.028699077665805817
+    loss: 0.02453509345650673
     skipped: false
   - step: 55
-    loss: 0.037967417389154434
+    loss: 0.03003638982772827
     skipped: false
   - step: 56
-    loss: 0.037106599658727646
+    loss: 0.029158443212509155
     skipped: false
   - step: 57
-    loss: 0.06280973553657532
+    loss: 0.06009651720523834
     skipped: false
   - step: 58
-    loss: 0.027142174541950226
+    loss: 0.026139451190829277
     skipped: false
   - step: 59
-    loss: 0.04859238862991333
+    loss: 0.04483291879296303
     skipped: false
   - step: 60
-    loss: 0.03161191940307617
+    loss: 0.02831987664103508
     skipped: false
   - step: 61
-    loss: 0.050165776163339615
+    loss: 0.040827859193086624
     skipped: false
   - step: 62
-    loss: 0.02469147928059101
+    loss: 0.02208643965423107
     skipped: false
   - step: 63
-    loss: 0.037962425500154495
+    loss: 0.030042611062526703
     skipped: false
   - step: 64
-    loss: 0.029638472944498062
+    loss: 0.029412487521767616
     skipped: false
   - step: 65
-    loss: 0.03795963525772095
+    loss: 0.030040709301829338
     skipped: false
   - step: 66
-    loss: 0.04828723147511482
+    loss: 0.04416174441576004
     skipped: false
   - step: 67
-    loss: 0.048257388174533844
+    loss: 0.044158391654491425
     skipped: false
   - step: 68
-    loss: 0.04840967431664467
+    loss: 0.04482381418347359
     skipped: false
   - step: 69
-    loss: 0.03325599431991577
+    loss: 0.031714342534542084
     skipped: false
   - step: 70
-    loss: 0.03707563132047653
+    loss: 0.02917126566171646
     skipped: false
   - step: 71
-    loss: 0.03729492425918579
+    loss: 0.03066064789891243
     skipped: false
   - step: 72
-    loss: 0.049408264458179474
+    loss: 0.04486295208334923
     skipped: false
   - step: 73
-    loss: 0.037317950278520584
+    loss: 0.030568961054086685
     skipped: false
   - step: 74
-    loss: 0.07932120561599731
+    loss: 0.04938105493783951
     skipped: false
   - step: 75
-    loss: 0.037399619817733765
+    loss: 0.03248314559459686
     skipped: false
   - step: 76
-    loss: 0.03671000897884369
+    loss: 0.029060492292046547
     skipped: false
   - step: 77
-    loss: 0.04795823246240616
+    loss: 0.0441180095076561
     skipped: false
   - step: 78
-    loss: 0.027378585189580917
+    loss: 0.026086334139108658
     skipped: false
   - step: 79
-    loss: 0.03271942958235741
+    loss: 0.029409054666757584
     skipped: false
   - step: 80
-    loss: 0.024445565417408943
+    loss: 0.021891340613365173
     skipped: false
   config:
     method: relax
@@ -366,6 +375,7 @@ tuning:
     - roughness_fraction
     - depth_threshold
     - clamp_sigma_scale
+    - factor_box_sigma
     bounds: {}
     init: null
     settings:

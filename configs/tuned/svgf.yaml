@@ -1,16 +1,20 @@
 method: svgf
 params:
   alpha_color: 0.05
-  alpha_moments: 0.5609379
-  sigma_l: 3.364552
-  sigma_z: 2.915156
-  sigma_n: 16.14241
+  alpha_moments: 0.5608633
+  sigma_l: 3.363235
+  sigma_z: 2.951515
+  sigma_n: 15.99065
   depth_tolerance: 10.0
   normal_tolerance: 16.0
+  factor_alpha: 0.1
+  factor_box_sigma: 1.044897
   symmetric_luminance_weight: true
   levels: 4
   feedback_level: -1
   variance_of_mean: true
+  supersample_factors: true
+  factors_at_output: true
   max_history: 32
   variance_history: 4
   spatial_filters_color: false
@@ -25,6 +29,7 @@ tuning:
   learned:
   - alpha_color
   - alpha_moments
+  - factor_box_sigma
   - sigma_l
   - sigma_n
   - sigma_z
@@ -44,309 +49,312 @@ tuning:
     sigma_n:
     - 1.0
     - 512.0
+    factor_box_sigma:
+    - 0.0
+    - 15.0
   validation:
     default:
       diffuse_box_x1:
-        psnr: 27.153949975967407
-        ssim: 0.8855384141206741
-        relmse: 0.023389485315419734
-        temporal: 0.017435740493237973
+        psnr: 30.499756813049316
+        ssim: 0.900402870029211
+        relmse: 0.04378631082363427
+        temporal: 0.014988457908233006
       glossy_gallery_x1:
-        psnr: 22.66258156299591
-        ssim: 0.8243013098835945
-        relmse: 0.2040518606081605
-        temporal: 0.04322711403171221
+        psnr: 24.469262719154358
+        ssim: 0.8549360819160938
+        relmse: 0.3341550463810563
+        temporal: 0.026353844503561655
       mirror_glass_x1:
-        psnr: 24.640189051628113
-        ssim: 0.6481274850666523
-        relmse: 0.11093857930973172
-        temporal: 0.033701224252581596
+        psnr: 25.850488781929016
+        ssim: 0.6586753278970718
+        relmse: 0.12316896580159664
+        temporal: 0.03185382311542829
       small_lights_x1:
-        psnr: 27.856577515602112
-        ssim: 0.7936194203794003
-        relmse: 0.032210039207711816
-        temporal: 0.020371672014395395
+        psnr: 28.047719597816467
+        ssim: 0.7969332672655582
+        relmse: 53.07639014150482
+        temporal: 0.0200928907841444
       disocclusion_x1:
-        psnr: 18.235994577407837
-        ssim: 0.5241543967276812
-        relmse: 0.21868428122252226
-        temporal: 0.09902227073907852
+        psnr: 24.631627440452576
+        ssim: 0.6937790252268314
+        relmse: 0.719292301684618
+        temporal: 0.03719086733957132
       light_switch_x1:
-        psnr: 22.29611647129059
-        ssim: 0.7415344230830669
-        relmse: 0.3964925443287939
-        temporal: 0.029456147303183872
+        psnr: 23.12461018562317
+        ssim: 0.749764259904623
+        relmse: 0.4886201189365238
+        temporal: 0.02758841874698798
     tuned:
       diffuse_box_x1:
-        psnr: 27.1737961769104
-        ssim: 0.8864122964441776
-        relmse: 0.023265407187864184
-        temporal: 0.017523199568192163
+        psnr: 30.516802072525024
+        ssim: 0.9011646993458271
+        relmse: 0.043895809445530176
+        temporal: 0.015083487766484419
       glossy_gallery_x1:
-        psnr: 22.507177114486694
-        ssim: 0.8218137435615063
-        relmse: 0.21318659745156765
-        temporal: 0.04230843409895897
+        psnr: 24.229341983795166
+        ssim: 0.8530592992901802
+        relmse: 0.3430042820982635
+        temporal: 0.025392427916328113
       mirror_glass_x1:
-        psnr: 24.891648054122925
-        ssim: 0.65774205327034
-        relmse: 0.08747533336281776
-        temporal: 0.03332019671797752
+        psnr: 26.178046703338623
+        ssim: 0.6686922013759613
+        relmse: 0.0997377447783947
+        temporal: 0.03141834288835525
       small_lights_x1:
-        psnr: 27.956775903701782
-        ssim: 0.7965708188712597
-        relmse: 0.029802055680193007
-        temporal: 0.01989756089945634
+        psnr: 28.152411937713623
+        ssim: 0.799311988055706
+        relmse: 54.858696337090805
+        temporal: 0.019640286018451057
       disocclusion_x1:
-        psnr: 18.235065698623657
-        ssim: 0.5242651049047709
-        relmse: 0.2184700146317482
-        temporal: 0.09898447841405869
+        psnr: 24.62704074382782
+        ssim: 0.6936736777424812
+        relmse: 0.7170666521415114
+        temporal: 0.03719835914671421
       light_switch_x1:
-        psnr: 22.189760446548462
-        ssim: 0.7392417937517166
-        relmse: 0.3783207827946171
-        temporal: 0.02916464259227117
+        psnr: 22.97332787513733
+        ssim: 0.7473122924566269
+        relmse: 0.46849988610483706
+        temporal: 0.0273172814399004
   history:
   - step: 1
-    loss: 0.03136584535241127
+    loss: 0.031147845089435577
     skipped: false
   - step: 2
-    loss: 0.02654440701007843
+    loss: 0.025536663830280304
     skipped: false
   - step: 3
-    loss: 0.07231283187866211
+    loss: 0.07122114300727844
     skipped: false
   - step: 4
-    loss: 0.026486823335289955
+    loss: 0.025473201647400856
     skipped: false
   - step: 5
-    loss: 0.038358528167009354
+    loss: 0.03177834302186966
     skipped: false
   - step: 6
-    loss: 0.024392539635300636
+    loss: 0.02192782610654831
     skipped: false
   - step: 7
-    loss: 0.03809988126158714
+    loss: 0.03110782988369465
     skipped: false
   - step: 8
-    loss: 0.04510151967406273
+    loss: 0.04364858940243721
     skipped: false
   - step: 9
-    loss: 0.02745984122157097
+    loss: 0.023161936551332474
     skipped: false
   - step: 10
-    loss: 0.030365915969014168
+    loss: 0.02631453238427639
     skipped: false
   - step: 11
-    loss: 0.028021542355418205
+    loss: 0.023637739941477776
     skipped: false
   - step: 12
-    loss: 0.03380164876580238
+    loss: 0.03121732547879219
     skipped: false
   - step: 13
-    loss: 0.08684519678354263
+    loss: 0.04967184364795685
     skipped: false
   - step: 14
-    loss: 0.024468861520290375
+    loss: 0.021986356005072594
     skipped: false
   - step: 15
-    loss: 0.03246992453932762
+    loss: 0.02838127873837948
     skipped: false
   - step: 16
-    loss: 0.02444552443921566
+    loss: 0.021951714530587196
     skipped: false
   - step: 17
-    loss: 0.03961899131536484
+    loss: 0.03238743543624878
     skipped: false
   - step: 18
-    loss: 0.02968209981918335
+    loss: 0.029204603284597397
     skipped: false
   - step: 19
-    loss: 0.027453051880002022
+    loss: 0.023155495524406433
     skipped: false
   - step: 20
-    loss: 0.02745550498366356
+    loss: 0.025043658912181854
     skipped: false
   - step: 21
-    loss: 0.03184445947408676
+    loss: 0.0316789373755455
     skipped: false
   - step: 22
-    loss: 0.04512041062116623
+    loss: 0.04370763897895813
     skipped: false
   - step: 23
-    loss: 0.06217483803629875
+    loss: 0.0610983669757843
     skipped: false
   - step: 24
-    loss: 0.02682431787252426
+    loss: 0.02578962966799736
     skipped: false
   - step: 25
-    loss: 0.04815543070435524
+    loss: 0.039085157215595245
     skipped: false
   - step: 26
-    loss: 0.033415332436561584
+    loss: 0.03078369051218033
     skipped: false
   - step: 27
-    loss: 0.030921053141355515
+    loss: 0.02659757249057293
     skipped: false
   - step: 28
-    loss: 0.03771352767944336
+    loss: 0.031070275232195854
     skipped: false
   - step: 29
-    loss: 0.03769213333725929
+    loss: 0.031047988682985306
     skipped: false
   - step: 30
-    loss: 0.04456836357712746
+    loss: 0.043123770505189896
     skipped: false
   - step: 31
-    loss: 0.02408123016357422
+    loss: 0.02158307656645775
     skipped: false
   - step: 32
-    loss: 0.04731867089867592
+    loss: 0.04242747277021408
     skipped: false
   - step: 33
-    loss: 0.037664756178855896
+    loss: 0.031019248068332672
     skipped: false
   - step: 34
-    loss: 0.030845049768686295
+    loss: 0.03067951463162899
     skipped: false
   - step: 35
-    loss: 0.03200553357601166
+    loss: 0.027891475707292557
     skipped: false
   - step: 36
-    loss: 0.0264988262206316
+    loss: 0.025478605180978775
     skipped: false
   - step: 37
-    loss: 0.03197084367275238
+    loss: 0.02785562351346016
     skipped: false
   - step: 38
-    loss: 0.03079240210354328
+    loss: 0.03062455542385578
     skipped: false
   - step: 39
-    loss: 0.026424778625369072
+    loss: 0.025400342419743538
     skipped: false
   - step: 40
-    loss: 0.038998961448669434
+    loss: 0.03025449626147747
     skipped: false
   - step: 41
-    loss: 0.029938220977783203
+    loss: 0.025813089683651924
     skipped: false
   - step: 42
-    loss: 0.03753485903143883
+    loss: 0.03087516874074936
     skipped: false
   - step: 43
-    loss: 0.03361476585268974
+    loss: 0.03115341253578663
     skipped: false
   - step: 44
-    loss: 0.06220300495624542
+    loss: 0.06114232540130615
     skipped: false
   - step: 45
-    loss: 0.033579401671886444
+    loss: 0.031108513474464417
     skipped: false
   - step: 46
-    loss: 0.027317078784108162
+    loss: 0.024916986003518105
     skipped: false
   - step: 47
-    loss: 0.025508422404527664
+    loss: 0.024160588160157204
     skipped: false
   - step: 48
-    loss: 0.032887060195207596
+    loss: 0.03024066425859928
     skipped: false
   - step: 49
-    loss: 0.029722090810537338
+    loss: 0.02938653528690338
     skipped: false
   - step: 50
-    loss: 0.08678337931632996
+    loss: 0.04951099678874016
     skipped: false
   - step: 51
-    loss: 0.030580919235944748
+    loss: 0.026259824633598328
     skipped: false
   - step: 52
-    loss: 0.04816325381398201
+    loss: 0.03905117139220238
     skipped: false
   - step: 53
-    loss: 0.0378432422876358
+    loss: 0.029232585802674294
     skipped: false
   - step: 54
-    loss: 0.028828559443354607
+    loss: 0.024518728256225586
     skipped: false
   - step: 55
-    loss: 0.038877878338098526
+    loss: 0.03010728396475315
     skipped: false
   - step: 56
-    loss: 0.03786911070346832
+    loss: 0.029256684705615044
     skipped: false
   - step: 57
-    loss: 0.06208103895187378
+    loss: 0.06102202087640762
     skipped: false
   - step: 58
-    loss: 0.026615340262651443
+    loss: 0.02556958980858326
     skipped: false
   - step: 59
-    loss: 0.04471942037343979
+    loss: 0.04328499734401703
     skipped: false
   - step: 60
-    loss: 0.032024189829826355
+    loss: 0.028197553008794785
     skipped: false
   - step: 61
-    loss: 0.04996825382113457
+    loss: 0.04013143107295036
     skipped: false
   - step: 62
-    loss: 0.024425949901342392
+    loss: 0.021924680098891258
     skipped: false
   - step: 63
-    loss: 0.038842152804136276
+    loss: 0.03006848506629467
     skipped: false
   - step: 64
-    loss: 0.029393548145890236
+    loss: 0.028932038694620132
     skipped: false
   - step: 65
-    loss: 0.038826584815979004
+    loss: 0.030051041394472122
     skipped: false
   - step: 66
-    loss: 0.04436391964554787
+    loss: 0.04289570450782776
     skipped: false
   - step: 67
-    loss: 0.04434879869222641
+    loss: 0.042881742119789124
     skipped: false
   - step: 68
-    loss: 0.04467414692044258
+    loss: 0.04323805496096611
     skipped: false
   - step: 69
-    loss: 0.030470140278339386
+    loss: 0.03037073463201523
     skipped: false
   - step: 70
-    loss: 0.03773180767893791
+    loss: 0.029121158644557
     skipped: false
   - step: 71
-    loss: 0.037343282252550125
+    loss: 0.03066154196858406
     skipped: false
   - step: 72
-    loss: 0.04988706111907959
+    loss: 0.04467618465423584
     skipped: false
   - step: 73
-    loss: 0.037396546453237534
+    loss: 0.030706875026226044
     skipped: false
   - step: 74
-    loss: 0.08611507713794708
+    loss: 0.04828584939241409
     skipped: false
   - step: 75
-    loss: 0.031394295394420624
+    loss: 0.03124586120247841
     skipped: false
   - step: 76
-    loss: 0.03731641545891762
+    loss: 0.028978142887353897
     skipped: false
   - step: 77
-    loss: 0.04428277164697647
+    loss: 0.042822565883398056
     skipped: false
   - step: 78
-    loss: 0.02609967440366745
+    loss: 0.025067230686545372
     skipped: false
   - step: 79
-    loss: 0.031767915934324265
+    loss: 0.029127689078450203
     skipped: false
   - step: 80
-    loss: 0.024162068963050842
+    loss: 0.021656932309269905
     skipped: false
   config:
     method: svgf
@@ -356,6 +364,7 @@ tuning:
     - sigma_l
     - sigma_z
     - sigma_n
+    - factor_box_sigma
     bounds: {}
     init: null
     settings:
