@@ -136,8 +136,9 @@ def test_exact_reference_input_is_left_nearly_unchanged(method, sequences):
 
     The first frames are blurred by design (one frame cannot tell signal from noise: SVGF's 7x7 spatial variance,
     ReLAX's history fix), and the steady state must forget them. Every method at its defaults. The spatial-only
-    cross-bilateral is the next test. Not met, so not tested: ReLAX with NRD's pre-pass turned on (off by default; it has no luminance weight and blurs clean input every frame:
-    36 dB at 30 / 50 px height-scaled, 26 dB unscaled).
+    cross-bilateral is the next test. Not met, so not tested: ReLAX with NRD's pre-pass turned on (off by
+    default; it has no luminance weight and blurs clean input every frame: 36 dB at 30 / 50 px height-scaled,
+    26 dB unscaled).
     """
     seq = sequences["room_x1"]
     d, frames = frames_of(seq, method)

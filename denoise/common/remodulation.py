@@ -28,8 +28,9 @@ footprint, and the bicubic upsample of the remodulated colour cannot bring back 
 There :func:`remodulate_upscaled` accumulates them at output size, TAAU-style: each output pixel takes this
 frame's 3x3 input samples around its centre, weighted by exp(-2.29 d^2) (d: the distance in output pixels, UE4
 TAAU's fit of a Blackman-Harris window), and blends them in with that weight, so over the jitter sequence every
-output pixel gathers its own footprint; the denoised illumination (smooth: no texture) is upsampled and multiplied in at output size. The background is one
-more factor (albedo 0, "emission" = the colour seen), so silhouettes are supersampled as well.
+output pixel gathers its own footprint; the denoised illumination (smooth: no texture) is upsampled and
+multiplied in at output size. The background is one more factor (albedo 0, "emission" = the colour seen), so
+silhouettes are supersampled as well.
 """
 
 from __future__ import annotations

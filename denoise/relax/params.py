@@ -63,9 +63,10 @@ class RelaxParams(ParamsBase):
     supersample_factors: bool = setting(True, "remodulate with the factors and emission accumulated over frames "
                                         "(their pixel-area average under jitter) instead of this frame's sample",
                                         "this project (NRD: this frame's, set false)")
-    factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size (TAAU-style "
-                                      "nearest-sample weights) and remodulate there; false: at input size, then the "
-                                      "bicubic upsample of the colour", "this project (denoise/common/remodulation.py)")
+    factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size "
+                                      "(TAAU-style: this frame's 3x3 samples by distance) and remodulate there; "
+                                      "false: at input size, then the bicubic upsample of the colour",
+                                      "this project (denoise/common/remodulation.py)")
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
     radius_reference_height: int = setting(1080, "NRD's pixel radii (pre-pass radii, history-fix stride) are meant for "

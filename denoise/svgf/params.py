@@ -49,9 +49,10 @@ class SVGFParams(ParamsBase):
                                         "pixel-area average under jitter) instead of this frame's sample",
                                         "this project (paper/Falcor: this frame's, set false; "
                                         "denoise/common/remodulation.py)")
-    factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size (TAAU-style "
-                                      "nearest-sample weights) and remodulate there; false: at input size, then the "
-                                      "bicubic upsample of the colour", "this project (denoise/common/remodulation.py)")
+    factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size "
+                                      "(TAAU-style: this frame's 3x3 samples by distance) and remodulate there; "
+                                      "false: at input size, then the bicubic upsample of the colour",
+                                      "this project (denoise/common/remodulation.py)")
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))
