@@ -6,6 +6,7 @@ table and the PNG crops of docs/DENOISERS.md from the conformance sequences.
     python benchmarks/bench_denoise.py --compile --rows main --sizes 256x256   # + torch.compile (minutes per shape)
     python benchmarks/bench_denoise.py --figures docs/img/denoise
     python benchmarks/bench_denoise.py --rows remodulation    # supersampled vs this frame's remodulation factors
+    python benchmarks/bench_denoise.py --rows upscale --sizes 640x360   # 2x: factors at output vs input size
 
 Each measurement runs in its own process (peak memory = the rise of VmHWM over the resident size once inputs
 and warm-up are done; Linux ``clear_refs`` resets the peak). Inputs are synthetic frames (denoise.synthetic):
@@ -22,7 +23,7 @@ import sys
 from pathlib import Path
 import time
 
-SIZES = {"256x256": (256, 256), "1280x720": (1280, 720)}
+SIZES = {"256x256": (256, 256), "640x360": (640, 360), "1280x720": (1280, 720)}
 
 
 def _status(key: str) -> int:
@@ -45,6 +46,9 @@ def worker(spec: dict) -> dict:
     n, warm = spec["frames"], spec["warmup"]
     frames = [synthetic_frame(w, h, i, specular=spec.get("specular", True), emission=spec.get("emission", True))
               for i in range(warm + n)]
+    if spec.get("scale"):  # upscaling: the method returns output_size (its factors at output size by default)
+        for f in frames:
+            f.extras["output_size"] = (w * spec["scale"], h * spec["scale"])
     step = impl.step
     if spec["mode"] == "compiled":
         step = torch.compile(impl.step)
@@ -121,6 +125,15 @@ def run_benchmark(args) -> None:
             specs.append(("asvgf adaptive, target_noise 0.5", {"method": "asvgf", "size": SIZES[size],
                                                                "mode": "eager", "params": {"target_noise": 0.5,
                                                                                            "sparse_below": 1.0}}))
+    if "upscale" in rows:  # 2x: the factors accumulated at output size vs at input size then bicubic
+        for size in args.sizes.split(","):
+            for m in ("svgf", "asvgf", "relax"):
+                if m in methods:
+                    specs.append((f"{m} -> 2x, factors at output size", {"method": m, "size": SIZES[size],
+                                                                         "mode": "eager", "scale": 2}))
+                    specs.append((f"{m} -> 2x, factors at input size", {"method": m, "size": SIZES[size],
+                                                                        "mode": "eager", "scale": 2,
+                                                                        "params": {"factors_at_output": False}}))
     if "remodulation" in rows:  # what the supersampled remodulation factors cost (denoise/common/remodulation.py)
         for size in args.sizes.split(","):
             for m in ("svgf", "asvgf", "relax"):
@@ -256,7 +269,7 @@ def main() -> None:
     ap.add_argument("--compile", action="store_true", help="also measure torch.compile'd steps")
     ap.add_argument("--rows", default="main,levels,contents",
                     help="which groups: main (every method), levels (A-SVGF level counts), contents (scene needs), "
-                         "remodulation (supersampled factors on / off)")
+                         "remodulation (supersampled factors on / off), upscale (2x, factors at output vs input size)")
     ap.add_argument("--timeout", type=float, default=1800, help="seconds per measurement")
     ap.add_argument("--json", help="also write the results here")
     ap.add_argument("--figures", help="write the quality table and PNG crops to this folder instead")

@@ -95,30 +95,35 @@ def reconstruct_at_output(x: Tensor, out_size: tuple[int, int], jitter: Tensor |
     around the nearest one, weighted by exp(-2.29 d^2) with d the sample's distance in output pixels (UE4 TAAU's
     fit of a Blackman-Harris window). Returns (the weighted mean (B, C, Ho, Wo), the total weight capped at 1
     (B, 1, Ho, Wo): how much this frame says about the pixel, the flat index (B, 1, Ho * Wo) of the nearest
-    sample)."""
+    sample). The weight is a product of one factor per axis, so the 3x3 filter runs as two 3-tap passes.
+    """
     b, _, h, w = x.shape
     wo, ho = out_size
-    s = torch.tensor([wo / w, ho / h], dtype=x.dtype, device=x.device).view(1, 2, 1, 1)
     j = torch.zeros(b, 2, dtype=x.dtype, device=x.device) if jitter is None else jitter.to(x)
-    q = output_grid(out_size, x) / s - j.view(-1, 2, 1, 1)  # output centres in input pixels, minus the jitter
-    i0 = torch.floor(q)
-    i0 = torch.stack([i0[:, 0].clamp(0, w - 1), i0[:, 1].clamp(0, h - 1)], 1)
-    total = torch.zeros_like(q[:, :1])
-    acc = torch.zeros(b, x.shape[1], ho, wo, dtype=x.dtype, device=x.device)
-    for dy in (-1, 0, 1):
-        for dx in (-1, 0, 1):
-            i = i0 + torch.tensor([dx, dy], dtype=x.dtype, device=x.device).view(1, 2, 1, 1)
-            inside = ((i[:, 0:1] >= 0) & (i[:, 0:1] <= w - 1) & (i[:, 1:2] >= 0) & (i[:, 1:2] <= h - 1)).to(x.dtype)
-            i = torch.stack([i[:, 0].clamp(0, w - 1), i[:, 1].clamp(0, h - 1)], 1)
-            d = (q - i - 0.5) * s
-            wk = torch.exp(-2.29 * (d * d).sum(1, keepdim=True)) * inside
-            acc = acc + wk * _gather(x, _flat(i, w), out_size)
-            total = total + wk
-    return acc / total.clamp_min(1e-8), total.clamp_max(1.0), _flat(i0, w)
+    (ix, wx), (iy, wy) = (_axis_taps(n_in, n_out, j[:, a]) for n_in, n_out, a in ((w, wo, 0), (h, ho, 1)))
+    rows = sum(wx[k].view(b, 1, 1, wo) * x.gather(3, ix[k].view(b, 1, 1, wo).expand(-1, x.shape[1], h, -1))
+               for k in range(3))  # (B, C, H, Wo)
+    out = sum(wy[k].view(b, 1, ho, 1) * rows.gather(2, iy[k].view(b, 1, ho, 1).expand(-1, x.shape[1], -1, wo))
+              for k in range(3))
+    total = wy.sum(0).view(b, 1, ho, 1) * wx.sum(0).view(b, 1, 1, wo)
+    nearest = (iy[1].view(b, ho, 1) * w + ix[1].view(b, 1, wo)).reshape(b, 1, -1)
+    return out / total.clamp_min(1e-8), total.clamp_max(1.0), nearest
 
 
-def _flat(i: Tensor, w: int) -> Tensor:
-    return (i[:, 1] * w + i[:, 0]).long().reshape(i.shape[0], 1, -1)
+def _axis_taps(n_in: int, n_out: int, jitter: Tensor) -> tuple[Tensor, Tensor]:
+    """Along one axis: the input indices (3, B, n_out) of the nearest sample and its two neighbours (clamped), and
+    their weights exp(-2.29 d^2) (3, B, n_out), d in output pixels; 0 for a neighbour outside the image."""
+    s = n_out / n_in
+    q = (torch.arange(n_out, dtype=jitter.dtype, device=jitter.device) + 0.5) / s - jitter.view(-1, 1)
+    i0 = torch.floor(q).clamp(0, n_in - 1)
+    idx, wts = [], []
+    for o in (-1, 0, 1):
+        i = i0 + o
+        inside = ((i >= 0) & (i <= n_in - 1)).to(q.dtype)
+        d = (q - i - 0.5) * s
+        idx.append(i.clamp(0, n_in - 1).long())
+        wts.append(torch.exp(-2.29 * d * d) * inside)
+    return torch.stack(idx), torch.stack(wts)
 
 
 def _gather(x: Tensor, index: Tensor, out_size: tuple[int, int]) -> Tensor:
