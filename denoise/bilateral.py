@@ -43,8 +43,8 @@ class Params(ParamsBase):
                                 "this project")
     sigma_normal: Tensor = knob(0.2, 1e-3, 10.0, "normal difference (L1 over xyz) scale", "this project")
     sigma_depth: Tensor = knob(0.05, 1e-4, 10.0, "relative depth difference scale", "this project")
-    noise_to_bias: Tensor = knob(100.0, 1e-2, 1e6, "1-spp noise variance over the blur's squared bias: the output keeps "
-                                 "spp / (spp + noise_to_bias) of the input (1 % at 1 spp)",
+    noise_to_bias: Tensor = knob(100.0, 1e-2, 1e6, "1-spp noise variance over the blur's squared bias: the output "
+                                 "keeps spp / (spp + noise_to_bias) of the input (1 % at 1 spp)",
                                  "this project: fitted on configs/data/spp_sweep.yaml")
     kernel_size: int = setting(9, "taps per axis (odd)", "this project", (3, 31))
     specular_in_albedo: bool = setting(True, "demodulate by albedo + specular_albedo (metals: albedo 0)",
