@@ -160,17 +160,20 @@ def test_16bit_frames_are_finite_and_close_to_float32(method, dtype, room):
     assert psnr > 30, f"{method} {dtype}: {float(psnr):.1f} dB against float32"
 
 
+@pytest.mark.parametrize("upscaled", [False, True], ids=["1x", "2x"])
 @pytest.mark.parametrize("method", METHODS)
-def test_thousand_static_frames_do_not_drift(method, room):
+def test_thousand_static_frames_do_not_drift(method, room, upscaled):
     """1000 frames of a static 8x8 view (reference colour times a fresh uniform(0, 2) gain each frame): the
     output settles (mean of frames 900-999 within 3 % of frames 400-499 and within 5 % of the input mean) and
-    the history stays bounded (length <= its cap, moments finite and below the brightest input squared)."""
+    the history stays bounded (length <= its cap, moments finite and below the brightest input squared). 2x:
+    the same view upscaled to 16x16 (the temporal filters' factors then accumulate at output size)."""
     seq = Sequence(ROOM)
     ref = seq.reference(0, channels=("color", "diffuse", "specular"))
     f0 = dataclasses.replace(room[0], color=ref.color, diffuse=ref.diffuse, specular=ref.specular,
                              motion=torch.zeros_like(room[0].motion))
     base = crop(f0, 28, 32, 8, 8)
     base.camera = None
+    base.extras = {"output_size": (16, 16)} if upscaled else {}
     d = Denoiser(method)
     g = torch.Generator().manual_seed(1)
     state, prev, means, acc = None, base.color, [], 0.0
@@ -194,3 +197,7 @@ def test_thousand_static_frames_do_not_drift(method, room):
     if cap is not None:
         hist = state.history if hasattr(state, "history") else state.diffuse[:, 8:9]
         assert float(hist.max()) <= cap
+    if upscaled:
+        assert out.shape[-2:] == (16, 16)
+        if cap is not None:
+            assert state.factors.shape[-2:] == (16, 16) and float(state.factors[:, -1].max()) <= 1025
