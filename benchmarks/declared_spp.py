@@ -19,6 +19,7 @@ from pathlib import Path
 
 import torch
 
+from rtdenoise.denoise import method as method_module
 from rtdenoise.denoise.runner import Denoiser
 from rtdenoise.metrics import psnr
 from rtdenoise.sequence import Sequence
@@ -34,17 +35,10 @@ def sequences(root: Path) -> list[tuple[int, Sequence]]:
     return seqs
 
 
-def outputs(seq: Sequence, noise_to_bias: float, spp: float | None = None) -> list[torch.Tensor]:
-    d = Denoiser("bilateral", Denoiser("bilateral").impl.Params(noise_to_bias=noise_to_bias))
-    outs = []
-    for i in range(len(seq)):
-        f = seq.frame(i, channels=d.channels(seq))
-        f.extras.update(seq.frame_extras())
-        if spp is not None:
-            f.extras["spp"] = spp
-        with torch.no_grad():
-            outs.append(d.step(f)[0])
-    return outs
+def outputs(seq: Sequence, noise_to_bias: float) -> list[torch.Tensor]:
+    """The bilateral over ``seq`` at this ``noise_to_bias``, with the sequence's own declared spp."""
+    d = Denoiser("bilateral", method_module("bilateral").Params(noise_to_bias=noise_to_bias))
+    return [o for _, o, _ in d.run_sequence(seq)]
 
 
 def sweep(root: Path) -> None:
@@ -69,11 +63,11 @@ def sweep(root: Path) -> None:
 def truth(root: Path) -> None:
     print(f"{'sequence':28s} {'input':>7s} {'blur':>7s} {'blend':>7s} {'change':>7s}   (dB vs the reference; "
           "change: blend vs its input)")
-    for k, seq in sequences(root):
-        for i in range(len(seq)):
+    default = float(method_module("bilateral").Params().noise_to_bias)
+    for _, seq in sequences(root):
+        blends, blurs = outputs(seq, default), outputs(seq, 1e6)
+        for i, (blend, blur) in enumerate(zip(blends, blurs)):
             r, x = seq.reference(i).color, seq.frame(i, channels=["color"]).color
-            blend = outputs(seq, 100.0)[i]
-            blur = outputs(seq, 1e6)[i]
             print(f"{seq.path.name + f' frame {i}':28s} {float(psnr(x, r)):7.2f} {float(psnr(blur, r)):7.2f} "
                   f"{float(psnr(blend, r)):7.2f} {float(psnr(blend, x)):7.2f}")
 

@@ -1,7 +1,7 @@
 # The sample-count sweep (docs/DENOISERS.md, "Declared sample count"): four scenes, each rendered at 1, 4, 16 and
 # 64 spp against one shared 256-spp reference (spp does not enter the reference, data_gen/render.py reference_key).
 # Seeds 700-703: neither the training (0-23) nor the validation (5000) seeds. 8 frames at 96x96, scale 1.
-# Chooses the bilateral's `noise_to_bias` knob; about 10 minutes on 2 busy cores.
+# Chooses the bilateral's `noise_to_bias` knob; 53 s of rendering on the 2 cores (2 shards).
 defaults:
   frames: 8
   output_size: [96, 96]

@@ -1,6 +1,6 @@
 # Is what the cross-bilateral removes from a converged render noise? Two scenes of configs/data/spp_sweep.yaml,
 # 2 frames, inputs at 64, 256 and 1024 spp against a 4096-spp reference (docs/DENOISERS.md, "Declared sample
-# count"). About 3 minutes on 2 busy cores.
+# count"). 89 s of rendering on the 2 cores (2 shards).
 defaults:
   frames: 2
   output_size: [96, 96]

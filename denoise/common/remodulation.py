@@ -42,7 +42,7 @@ from rtdenoise.resample import finite_motion, output_grid, warp_previous_output
 
 from .color import rgb_to_ycocg, ycocg_to_rgb
 from .taps import box_bounds, box_clamp, box_mean
-from .upsample import to_output_size
+from .upsample import to_output_size, upscales
 
 
 def _ycocg(x: Tensor) -> Tensor:
@@ -129,6 +129,12 @@ def _axis_taps(n_in: int, n_out: int, jitter: Tensor) -> tuple[Tensor, Tensor]:
 def _gather(x: Tensor, index: Tensor, out_size: tuple[int, int]) -> Tensor:
     b, c = x.shape[:2]
     return x.flatten(2).gather(2, index.expand(b, c, -1)).view(b, c, out_size[1], out_size[0])
+
+
+def accumulates_at_output(params, like: Tensor, out_size: tuple[int, int] | None) -> bool:
+    """Whether a method (SVGF, A-SVGF, ReLAX ``params``) accumulates its factors at ``out_size`` this frame:
+    supersampled, ``factors_at_output`` and an output larger than ``like`` (B, C, H, W)."""
+    return bool(params.supersample_factors and params.factors_at_output) and upscales(like, out_size)
 
 
 def remodulate_upscaled(illuminations: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor,

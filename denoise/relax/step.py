@@ -9,9 +9,9 @@ from rtdenoise.frame import Frame
 
 from ..common.inputs import output_size
 from ..common.precision import storer
-from ..common.remodulation import remodulate_upscaled, supersample_factors
+from ..common.remodulation import accumulates_at_output, remodulate_upscaled, supersample_factors
 from ..common.reproject import PrevGeometry
-from ..common.upsample import to_output_size, upscales
+from ..common.upsample import to_output_size
 from .anti_firefly import anti_firefly
 from .atrous import relax_atrous, variance_of, young_spatial_mean
 from .demodulate import DEMOD_EPS, Signals, factors_of, remodulate, split, with_factors
@@ -102,7 +102,7 @@ def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, para
     size = output_size(frame)
     # the reprojection confidence from the diffuse history length: h = conf (h_prev + 1) + (1 - conf), h_prev >= 1
     valid = (d_pack[:, 8:9] - 1).clamp(0, 1)
-    if params.supersample_factors and params.factors_at_output and upscales(s.color, size):
+    if accumulates_at_output(params, s.color, size):
         out, factor_state = remodulate_upscaled(
             [d_out] + ([] if s_out is None else [s_out]),
             [s.diffuse_factor] + ([] if s_out is None else [s.specular_factor]), s.emission, s.color, g.hit,

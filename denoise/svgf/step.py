@@ -8,9 +8,9 @@ from rtdenoise.frame import Frame
 
 from ..common.inputs import Prepared, factors_of, output_size, prepare, with_factors
 from ..common.precision import storer
-from ..common.remodulation import remodulate_upscaled, supersample_factors
+from ..common.remodulation import accumulates_at_output, remodulate_upscaled, supersample_factors
 from ..common.reproject import PrevGeometry
-from ..common.upsample import to_output_size, upscales
+from ..common.upsample import to_output_size
 from .atrous import atrous
 from .filter_moments import estimate_variance
 from .modulate import modulate
@@ -57,7 +57,7 @@ def remodulated_output(frame: Frame, prep: Prepared, filtered: Tensor, state, co
     ``supersample_factors``). Upscaling with supersampled factors, they are accumulated at output size
     (:func:`remodulate_upscaled`); otherwise at input size, then the jitter-aware bicubic. Shared with A-SVGF."""
     size = output_size(frame)
-    if params.supersample_factors and params.factors_at_output and upscales(prep.color, size):
+    if accumulates_at_output(params, prep.color, size):
         return remodulate_upscaled([filtered], [prep.factor], prep.emission, prep.color, prep.guide.hit,
                                    params.albedo_eps, None if state is None else state.factors, frame.motion, conf,
                                    frame.jitter, size, params.factor_alpha, params.factor_box_sigma)
