@@ -17,7 +17,7 @@ llvm:
 	@bash scripts/ensure_llvm.sh
 
 demo: $(STAMP) llvm
-	$(PY) -m rtdenoise.demo --out $(OUT)
+	$(PY) -m rtdenoise.app.demo --out $(OUT)
 
 # pytest exit code 5 means "no tests collected": an error here unless the suite is really empty.
 test: $(STAMP) llvm

@@ -16,7 +16,7 @@ from pathlib import Path
 import torch
 import torch.nn.functional as F
 
-from rtdenoise.methods import run_method
+from rtdenoise.app.methods import run_method
 from rtdenoise.metrics import tonemap
 from rtdenoise.sequence import Sequence
 

@@ -19,7 +19,7 @@ import torch
 import yaml
 from PIL import Image, ImageDraw
 
-from rtdenoise.methods import run_method
+from rtdenoise.app.methods import run_method
 from rtdenoise.metrics import psnr
 from rtdenoise.output import tonemap_srgb
 from rtdenoise.sequence import Sequence

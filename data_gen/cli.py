@@ -9,7 +9,6 @@ import argparse
 import logging
 import re
 import sys
-import time
 from pathlib import Path
 
 log = logging.getLogger(__name__)
@@ -36,23 +35,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from rtdenoise.errors import ConfigError
 
-    from .mitsuba_env import init_mitsuba
-
-    variant = init_mitsuba(args.variant)
-    from .config import load_config
-    from .render import render_jobs
+    from .missing import render_config
 
     try:
-        cfg = load_config(args.config, args.scene)
-        seqs = [s for s in cfg.sequences if args.only is None or s.name in args.only]
-        jobs = [s.job() for s in seqs]
+        r = render_config(args.config, args.out, args.scene, args.shard, args.only, args.variant,
+                          progress=not args.no_progress)
     except (ConfigError, FileNotFoundError) as e:
         print(f"rtdenoise render: {e}", file=sys.stderr)
         return 2
-    t0 = time.perf_counter()
-    counts = render_jobs(jobs, args.out, args.shard, progress=not args.no_progress)
-    dt = time.perf_counter() - t0
-    rate = counts["rendered"] / dt if dt > 0 else 0.0
-    print(f"rendered {counts['rendered']} frames ({counts['skipped']} already done) in {dt:.1f} s "
-          f"({rate:.2f} frames/s, {variant}); {counts['sequences_complete']}/{len(jobs)} sequences complete in {args.out}")
+    rate = r["rendered"] / r["seconds"] if r["seconds"] > 0 else 0.0
+    print(f"rendered {r['rendered']} frames ({r['skipped']} already done) in {r['seconds']:.1f} s "
+          f"({rate:.2f} frames/s, {r['variant']}); {r['sequences_complete']}/{r['sequences']} sequences complete in {args.out}")
     return 0

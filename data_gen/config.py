@@ -15,9 +15,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
+from rtdenoise.config import Strict, read_yaml, validate_config
 from rtdenoise.errors import ConfigError
 from rtdenoise.sequence import SCALES
 
@@ -26,11 +26,7 @@ from .settings import RenderSettings, SequenceJob, TracerParams
 from .scenes import FAMILIES, XmlScene, make_scene
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class CameraConfig(_Strict):
+class CameraConfig(Strict):
     """A camera path (see data_gen/animation.py): static, orbit, dolly or pan, plus optional hand-held shake."""
 
     path: Literal["static", "orbit", "dolly", "pan"] = "static"
@@ -46,7 +42,7 @@ class CameraConfig(_Strict):
         return CameraPath(self.path, self.origin, self.target, self.up, self.fov_x, self.speed, self.shake, self.shake_seed)
 
 
-class SequenceConfig(_Strict):
+class SequenceConfig(Strict):
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$", description="folder name under --out")
     family: Literal[tuple(FAMILIES) + ("xml",)] = Field(description="scene family, or xml with scene_file")  # type: ignore[valid-type]
     scene_file: str | None = Field(None, description="Mitsuba XML scene (family: xml)")
@@ -100,7 +96,7 @@ class SequenceConfig(_Strict):
         return SequenceJob(self.name, source, self.settings(), desc)
 
 
-class RenderConfig(_Strict):
+class RenderConfig(Strict):
     defaults: dict[str, Any] = Field(default_factory=dict, description="keys merged under every sequence")
     sequences: list[SequenceConfig]
 
@@ -123,13 +119,7 @@ class RenderConfig(_Strict):
 
 def load_config(path: str | Path, scene_file: str | None = None) -> RenderConfig:
     """Read a render config; ``scene_file`` (from --scene) turns every sequence into that XML scene."""
-    path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such config file") from None
-    except yaml.YAMLError as e:
-        raise ConfigError(f"{path}: not valid YAML ({e})") from None
+    raw = read_yaml(path)
     if not isinstance(raw, dict):
         raise ConfigError(f"{path}: expected a mapping with 'sequences'")
     if scene_file is not None:
@@ -137,15 +127,12 @@ def load_config(path: str | Path, scene_file: str | None = None) -> RenderConfig
             if isinstance(s, dict):
                 s["family"], s["scene_file"] = "xml", str(scene_file)
                 s.pop("params", None)
-    try:
-        return RenderConfig.model_validate(raw)
-    except ValidationError as e:
-        lines = []
-        for err in e.errors():
-            loc = list(err["loc"])
-            if len(loc) >= 2 and loc[0] == "sequences" and isinstance(loc[1], int):
-                seqs = raw.get("sequences", [])
-                name = seqs[loc[1]].get("name") if loc[1] < len(seqs) and isinstance(seqs[loc[1]], dict) else None
-                loc[1] = f"{loc[1]}({name})" if name else loc[1]
-            lines.append(f"{'.'.join(str(x) for x in loc)}: {err['msg']}")
-        raise ConfigError(f"{path}: " + "; ".join(lines)) from None
+
+    def with_name(loc: list) -> list:  # sequences.3 -> sequences.3(glossy_x1)
+        if len(loc) >= 2 and loc[0] == "sequences" and isinstance(loc[1], int):
+            seqs = raw.get("sequences", [])
+            name = seqs[loc[1]].get("name") if loc[1] < len(seqs) and isinstance(seqs[loc[1]], dict) else None
+            loc[1] = f"{loc[1]}({name})" if name else loc[1]
+        return loc
+
+    return validate_config(raw, RenderConfig, path, with_name)

@@ -15,9 +15,10 @@ from typing import Any, Iterable, Iterator, Literal
 
 import numpy as np
 import torch
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
 from .channels import CHANNELS, REFERENCE_CHANNELS, REQUIRED_INPUT_CHANNELS, spec
+from .config import Strict
 from .errors import MetadataError, MissingChannelError, MissingFrameError, NonFiniteError, UnknownVersionError
 from .exr import exr_info, read_exr, write_exr
 from .frame import Camera, Frame
@@ -27,11 +28,7 @@ FORMAT_VERSION = 1
 SCALES = (1.0, 1.3, 1.5, 1.7, 2.0, 3.0)
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class CameraMeta(_Strict):
+class CameraMeta(Strict):
     to_world: list[list[float]] = Field(description="4x4 row-major camera-to-world, Mitsuba convention")
     fov_x: float = Field(gt=0, lt=180, description="horizontal field of view, degrees")
     near: float = Field(gt=0)
@@ -47,7 +44,7 @@ class CameraMeta(_Strict):
         return v
 
 
-class FrameMeta(_Strict):
+class FrameMeta(Strict):
     camera: CameraMeta
     jitter: tuple[float, float] = Field(description="sub-pixel offset of the primary ray, input pixels, x right, y down")
     seed: int
@@ -61,7 +58,7 @@ class FrameMeta(_Strict):
         return v
 
 
-class Contents(_Strict):
+class Contents(Strict):
     """What the scene needs; methods skip the work a sequence does not need (e.g. specular=False)."""
 
     specular: bool
@@ -71,7 +68,7 @@ class Contents(_Strict):
     changing_lights: bool
 
 
-class SequenceMeta(_Strict):
+class SequenceMeta(Strict):
     format: str
     version: int
     frames: int = Field(ge=1)

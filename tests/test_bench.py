@@ -9,7 +9,7 @@ import math
 
 import pytest
 
-from rtdenoise.bench import bench, load_bench_config
+from rtdenoise.app.bench import bench, load_bench_config
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
 

@@ -1,4 +1,5 @@
-"""The one CLI: every subcommand answers --help; unbuilt ones exit 2; eval writes JSON and CSV."""
+"""The one CLI: every subcommand answers --help, eval writes JSON and CSV; and the layering of the packages:
+core <- stages (in data-flow order) <- front-end."""
 
 from __future__ import annotations
 
@@ -11,13 +12,13 @@ from pathlib import Path
 
 import pytest
 
-from rtdenoise.cli import COMMANDS, _load
+from rtdenoise.app.cli import COMMANDS, command_module
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _run(*args):
-    return subprocess.run([sys.executable, "-m", "rtdenoise.cli", *map(str, args)], capture_output=True, text=True)
+    return subprocess.run([sys.executable, "-m", "rtdenoise.app.cli", *map(str, args)], capture_output=True, text=True)
 
 
 @pytest.mark.parametrize("cmd", list(COMMANDS))
@@ -27,8 +28,10 @@ def test_every_subcommand_has_help(cmd):
     assert COMMANDS[cmd][1].split()[0] in r.stdout
 
 
-def test_every_subcommand_is_built():
-    assert [c for c in COMMANDS if _load(c) is None] == []
+def test_every_subcommand_module_has_add_arguments_and_run():
+    for c in COMMANDS:
+        mod = command_module(c)
+        assert callable(mod.add_arguments) and callable(mod.run), c
 
 
 def test_eval_writes_per_frame_json_and_csv(tmp_path, conformance_dir):
@@ -62,33 +65,61 @@ def test_eval_rejects_output_of_wrong_size(tmp_path, conformance_dir):
 
 
 STAGES = ["data_gen", "denoise", "models", "training", "export"]  # data flows this way only
+FRONT_END = "app"  # rtdenoise.app: the CLI, bench, report, demo; on top of everything
 
 
 def _imports(path: Path) -> set[str]:
+    """Absolute names of every module ``path`` imports (relative imports resolved against its package)."""
+    pkg = ["rtdenoise"] + ([] if path.parent.name == "rtdenoise" else [path.parent.relative_to(ROOT).parts[0]])
+    pkg += list(path.parent.relative_to(ROOT).parts[1:])
     names = set()
     for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom) and node.module:
-            names.add(("." * node.level) + node.module)
+        if isinstance(node, ast.ImportFrom):
+            base = pkg[:len(pkg) - node.level + 1] if node.level else []
+            mod = ".".join(base + ([node.module] if node.module else []))
+            names.add(mod)
+            names.update(f"{mod}.{a.name}" for a in node.names)  # from . import x
         elif isinstance(node, ast.Import):
             names.update(a.name for a in node.names)
     return names
 
 
-@pytest.mark.parametrize("stage", STAGES)
-def test_no_stage_imports_a_later_stage(stage):
-    later = STAGES[STAGES.index(stage) + 1:]
-    for py in (ROOT / stage).rglob("*.py"):
-        for name in _imports(py):
-            for l in later:
-                assert f"rtdenoise.{l}" not in name and not name.startswith(f"..{l}"), f"{py} imports {name}"
+def _layer(name: str) -> str | None:
+    parts = name.split(".")
+    if parts[0] != "rtdenoise":
+        return None
+    if len(parts) > 1 and parts[1] in STAGES + [FRONT_END]:
+        return parts[1]
+    return "core"
 
 
-def test_core_does_not_import_stages():
-    for py in (ROOT / "rtdenoise").glob("*.py"):
-        if py.name in ("cli.py", "demo.py", "bench.py", "report.py", "info.py", "methods.py"):  # composition roots
-            continue
+def _modules(folder: str):
+    return sorted((ROOT / folder).rglob("*.py"))
+
+
+def test_layering_names_every_package():
+    """Every package folder is the core, a stage or the front-end (a new folder must be placed in the order)."""
+    mapped = {"rtdenoise", *STAGES, FRONT_END, "configs"}
+    pyproject = (ROOT / "pyproject.toml").read_text()
+    for folder in mapped - {"rtdenoise"}:
+        assert f'= "{folder}"' in pyproject, folder
+    import re
+
+    dirs = set(re.findall(r'"rtdenoise\.[a-z_]+" = "([a-z_]+)"', pyproject))
+    assert dirs == mapped - {"rtdenoise"}
+
+
+@pytest.mark.parametrize("layer", ["core"] + STAGES + [FRONT_END])
+def test_layering(layer):
+    """The core imports no stage and not the front-end; a stage imports the core and earlier stages only; nothing
+    imports the front-end but the front-end."""
+    folder = "rtdenoise" if layer == "core" else layer
+    order = ["core"] + STAGES + [FRONT_END]
+    allowed = set(order[:order.index(layer) + 1])
+    for py in _modules(folder):
         for name in _imports(py):
-            assert not any(name.startswith(f"rtdenoise.{s}") or name.startswith(f".{s}") for s in STAGES), f"{py} imports {name}"
+            target = _layer(name)
+            assert target is None or target in allowed, f"{py.relative_to(ROOT)} ({layer}) imports {name} ({target})"
 
 
 def test_stages_import_under_one_namespace():

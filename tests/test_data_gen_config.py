@@ -71,7 +71,7 @@ def test_train_and_val_use_different_seeds():
 
 
 def test_rtdenoise_help_does_not_import_mitsuba():
-    code = "import sys; from rtdenoise.cli import build_parser; build_parser(); print('mitsuba' in sys.modules)"
+    code = "import sys; from rtdenoise.app.cli import build_parser; build_parser(); print('mitsuba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "False"
 
@@ -104,7 +104,7 @@ sequences:
     camera: {path: orbit, origin: [0, 1.5, 3], target: [0, 0.4, 0], speed: 5, fov_x: 50}
 """)
     out = tmp_path / "out"
-    r = subprocess.run([sys.executable, "-m", "rtdenoise.cli", "render", str(cfg), "--out", str(out), "--scene", str(scene),
+    r = subprocess.run([sys.executable, "-m", "rtdenoise.app.cli", "render", str(cfg), "--out", str(out), "--scene", str(scene),
                         "--no-progress"], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
     from rtdenoise.sequence import Sequence

@@ -26,7 +26,7 @@ sequences:
 
 
 def render(cfg: Path, out: Path, *extra: str, wait: bool = True):
-    cmd = [sys.executable, "-m", "rtdenoise.cli", "render", str(cfg), "--out", str(out), "--no-progress", *extra]
+    cmd = [sys.executable, "-m", "rtdenoise.app.cli", "render", str(cfg), "--out", str(out), "--no-progress", *extra]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if wait:
         output, _ = p.communicate(timeout=300)

@@ -182,7 +182,7 @@ def test_contents_flags_follow_the_scene(family_renders):
 
 
 def test_validate_passes_on_every_family(family_renders):
-    from rtdenoise.validate import validate_sequence  # the format owner's checker (issue 2)
+    from rtdenoise.validate import validate_sequence  # the format owner's checker (rtdenoise validate)
 
     for family, (folder, _) in family_renders.items():
         report = validate_sequence(folder)
@@ -194,7 +194,7 @@ def test_smoke_config_renders_both_scales_and_validates(tmp_path):
     """configs/data/smoke.yaml (make demo): camera motion, a moving object, a glossy surface, an emitter, x1 and x2."""
     from pathlib import Path
 
-    from rtdenoise.cli import main
+    from rtdenoise.app.cli import main
     from rtdenoise.validate import validate_sequence
 
     init_mitsuba()

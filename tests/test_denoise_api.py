@@ -54,7 +54,7 @@ def test_params_file_errors_name_the_key(tmp_path):
 
 
 def test_cli_writes_the_output_format(tmp_path):
-    from rtdenoise.cli import main
+    from rtdenoise.app.cli import main
     from rtdenoise.output import read_output, read_run
     from rtdenoise.denoise.svgf import Params
     pfile = tmp_path / "svgf.yaml"

@@ -14,7 +14,7 @@ import pytest
 import torch
 from torch import nn
 
-from rtdenoise.cli import main as cli_main
+from rtdenoise.app.cli import main as cli_main
 from rtdenoise.denoise import method as method_module
 from rtdenoise.denoise.asvgf.adaptive_atrous import adaptive_atrous, dense_adaptive_atrous, level_count
 from rtdenoise.denoise.common.inputs import prepare

@@ -13,13 +13,12 @@ import pytest
 import torch
 
 ROOT = Path(__file__).resolve().parents[1]
-REPORT = ROOT / "report"
 SHOTS = ROOT / "docs" / "img" / "report"
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
 NODE = shutil.which("node")
 # stated tolerance: page (wasm, fp32) vs Python onnxruntime (native CPU, fp32), max abs on tonemapped output
 LIVE_TOLERANCE = 1e-4
-SLIDERS_MOVED = {"phi_color": 40.0, "phi_normal": 32.0, "alpha": 0.3, "levels": 2}
+SLIDERS_MOVED = {"sigma_l": 40.0, "sigma_n": 32.0, "alpha_color": 0.3, "levels": 2}
 
 pytestmark = pytest.mark.skipif(CHROMIUM is None or NODE is None or shutil.which("npm") is None,
                                 reason="needs Debian chromium (/usr/bin/chromium), node and npm (CI installs them)")
@@ -90,7 +89,7 @@ const [url, shots, moved] = [process.argv[2], process.argv[3], JSON.parse(proces
 def report_dir(tmp_path_factory) -> Path:
     """A tiny real bench (smoke_x1: noisy, bilateral, svgf, svgf+taa) whose report the page tests open (a '+' in a
     method name travels through file names and the page's selectors)."""
-    from rtdenoise.bench import BenchConfig, bench
+    from rtdenoise.app.bench import BenchConfig, bench
 
     torch.set_num_threads(1)
     out = tmp_path_factory.mktemp("bench")
@@ -106,13 +105,14 @@ def report_dir(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def page_run(report_dir) -> dict:
-    if not (REPORT / "node_modules" / "playwright-core").exists():
-        subprocess.run(["npm", "ci", "--no-audit", "--no-fund"], cwd=REPORT, check=True, capture_output=True)
+    from rtdenoise.app.report import node_modules
+
+    playwright = node_modules("playwright-core")
     SHOTS.mkdir(parents=True, exist_ok=True)
     driver = report_dir / "drive.cjs"
     driver.write_text(DRIVER)
     env = {"PATH": "/usr/bin:/bin", "HOME": str(report_dir), "CHROMIUM": CHROMIUM,
-           "PLAYWRIGHT_CORE": str(REPORT / "node_modules" / "playwright-core")}
+           "PLAYWRIGHT_CORE": str(playwright)}
     r = subprocess.run([NODE, str(driver), (report_dir / "report.html").as_uri(), str(SHOTS),
                         json.dumps(SLIDERS_MOVED)], capture_output=True, text=True, env=env, timeout=900)
     lines = [ln for ln in r.stdout.splitlines() if ln.startswith("{")]
@@ -131,7 +131,7 @@ def python_live_output(live: dict, levels: int, params: dict) -> np.ndarray:
 
     import onnxruntime as ort
 
-    from rtdenoise.report import decode_frames
+    from rtdenoise.app.report import decode_frames
 
     sess = ort.InferenceSession(base64.b64decode(live["models"][str(levels)]), providers=["CPUExecutionProvider"])
     dims = {"B": 1, "H": live["height"], "W": live["width"]}

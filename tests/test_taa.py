@@ -102,7 +102,7 @@ def test_taa_after_svgf_lowers_the_error_on_a_real_render(render_sequence):
     """A real Mitsuba render (moving camera, jittered 1-spp input, antialiased reference): TAA after the paper's
     SVGF (remodulated with this frame's albedo and emission, whose aliasing TAA removes; the default SVGF
     supersamples them itself, docs/DENOISERS.md)."""
-    from rtdenoise.methods import run_method
+    from rtdenoise.app.methods import run_method
     from rtdenoise.sequence import Sequence
 
     seq = Sequence(render_sequence("diffuse_box", frames=8, output_size=(48, 48)))

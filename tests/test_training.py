@@ -98,7 +98,7 @@ def test_two_process_ddp_keeps_weights_equal_across_ranks(tmp_path, conformance_
     p = _config(tmp_path, conformance_dir / "room_x1", **{"optim.steps": 4, "data.batch": 1})
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     r = subprocess.run([sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "--master_port", "29533",
-                        "-m", "rtdenoise.cli", "train", str(p)], capture_output=True, text=True, env=env, timeout=300)
+                        "-m", "rtdenoise.app.cli", "train", str(p)], capture_output=True, text=True, env=env, timeout=300)
     assert r.returncode == 0, r.stderr[-3000:]
     log = [json.loads(l) for l in (tmp_path / "run" / "log.jsonl").read_text().splitlines()]
     summary = [x for x in log if x.get("kind") == "summary"][-1]

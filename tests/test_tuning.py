@@ -82,7 +82,7 @@ def test_tuning_lowers_the_loss_and_writes_params_denoise_reads(small_seq, tmp_p
     assert r["last_loss"] < r["first_loss"]
     doc = yaml.safe_load((tmp_path / "tune" / "params.yaml").read_text())
     assert doc["method"] == "svgf" and all(math.isfinite(v) for v in doc["params"].values() if isinstance(v, float))
-    out = subprocess.run([sys.executable, "-m", "rtdenoise.cli", "denoise", str(small_seq), "--method", "svgf",
+    out = subprocess.run([sys.executable, "-m", "rtdenoise.app.cli", "denoise", str(small_seq), "--method", "svgf",
                           "--params", str(tmp_path / "tune" / "params.yaml"), "--out", str(tmp_path / "den")],
                          capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-2000:]

@@ -13,7 +13,7 @@ from rtdenoise.validate import validate_sequence
 
 
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "rtdenoise.cli", "validate", *map(str, args)], capture_output=True, text=True)
+    return subprocess.run([sys.executable, "-m", "rtdenoise.app.cli", "validate", *map(str, args)], capture_output=True, text=True)
 
 
 def test_validate_accepts_both_conformance_sequences(conformance_dir):

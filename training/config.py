@@ -4,27 +4,19 @@ every option has one name and a default; the resolved config is saved with each 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Literal
+from typing import Literal
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import Field
 
-from rtdenoise.errors import ConfigError
+from rtdenoise import config as core_config
+from rtdenoise.config import Strict, dump_config  # noqa: F401  (dump_config: the training stage's writer)
+from rtdenoise.data_gen.missing import RenderSpec
 from rtdenoise.models.config import ModelConfig
 
 from .losses import LossConfig
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class RenderSpec(_Strict):
-    config: Path = Field(description="render config (configs/data/*.yaml)")
-    out: Path = Field(description="folder the sequences are rendered into")
-
-
-class DataConfig(_Strict):
+class DataConfig(Strict):
     train: list[Path] = Field(description="training sequence folders (one scale)")
     val: list[Path] = Field(default_factory=list, description="validation sequence folders (never trained on)")
     renders: list[RenderSpec] = Field(default_factory=list, description="data sets to render (`rtdenoise render "
@@ -38,7 +30,7 @@ class DataConfig(_Strict):
     exposure: float = Field(1.0, ge=0, description="exposure augmentation: gain 2^U(-x, x)")
 
 
-class OptimConfig(_Strict):
+class OptimConfig(Strict):
     lr: float = Field(2e-3, gt=0)
     weight_decay: float = Field(0.0, ge=0)
     steps: int = Field(1000, ge=1)
@@ -50,7 +42,7 @@ class OptimConfig(_Strict):
                              "too large an lr); 0: never")
 
 
-class RunConfig(_Strict):
+class RunConfig(Strict):
     out: Path = Field(Path("runs/train"), description="run folder: checkpoints, logs, config.yaml")
     seed: int = 0
     checkpoint_every: int = Field(200, ge=1)
@@ -64,7 +56,7 @@ class RunConfig(_Strict):
                                    "(checkpointed; continue with --resume): time-sliced training")
 
 
-class TrainConfig(_Strict):
+class TrainConfig(Strict):
     model: ModelConfig = Field(default_factory=ModelConfig)
     data: DataConfig
     loss: LossConfig = Field(default_factory=LossConfig)
@@ -72,38 +64,6 @@ class TrainConfig(_Strict):
     run: RunConfig = Field(default_factory=RunConfig)
 
 
-def _set(d: dict, dotted: str, value: Any) -> None:
-    keys = dotted.split(".")
-    for k in keys[:-1]:
-        d = d.setdefault(k, {})
-        if not isinstance(d, dict):
-            raise ConfigError(f"--set {dotted}: {k!r} is not a section")
-    d[keys[-1]] = value
-
-
 def load_config(path: str | Path, overrides: list[str] | tuple[str, ...] = (), schema=TrainConfig):
-    """Load a YAML config, apply ``key.sub=value`` overrides (values parsed as YAML), validate."""
-    path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text()) or {}
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such config file") from None
-    except yaml.YAMLError as e:
-        raise ConfigError(f"{path}: not valid YAML ({e})") from e
-    for o in overrides:
-        if "=" not in o:
-            raise ConfigError(f"--set {o!r}: expected key=value")
-        k, v = o.split("=", 1)
-        _set(raw, k.strip(), yaml.safe_load(v))
-    try:
-        cfg = schema.model_validate(raw)
-    except ValidationError as e:
-        lines = [f"{'.'.join(str(x) for x in err['loc'])}: {err['msg']}" for err in e.errors()]
-        raise ConfigError(f"{path}: " + "; ".join(lines)) from None
-    except ValueError as e:
-        raise ConfigError(f"{path}: {e}") from None
-    return cfg
-
-
-def dump_config(cfg: BaseModel) -> str:
-    return yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False)
+    """Load a training (or, with ``schema``, any stage's) YAML config with ``key.sub=value`` overrides."""
+    return core_config.load_config(path, overrides, schema=schema)

@@ -1,5 +1,5 @@
 """The training loop of the recurrent network: clips with truncated BPTT, checkpoints that resume exactly,
-validation with the issue-2 metrics, DistributedDataParallel when launched by torchrun."""
+validation with the metrics of ``rtdenoise eval``, DistributedDataParallel when launched by torchrun."""
 
 from __future__ import annotations
 
@@ -97,21 +97,11 @@ def validate(model: RecurrentDenoiser, sequences: list[Path], with_flip: bool = 
     return res
 
 
-def ensure_data(cfg: TrainConfig) -> None:
+def ensure_data(cfg) -> None:
     """Render the configured data sets whose sequences are missing (deterministic: config + seeds rebuild them)."""
-    listed = [Path(p) for p in list(cfg.data.train) + list(cfg.data.val)]
-    missing = [p for p in listed if not (p / "sequence.json").exists()]
-    from rtdenoise.cli import main as cli_main
+    from rtdenoise.data_gen.missing import render_missing
 
-    for spec in cfg.data.renders:
-        todo = [p for p in missing if p.parent.resolve() == Path(spec.out).resolve()]
-        if todo:
-            log.info("rendering %s into %s (%d sequences missing)", spec.config, spec.out, len(todo))
-            if cli_main(["render", str(spec.config), "--out", str(spec.out)]) != 0:
-                raise RuntimeError(f"rendering {spec.config} failed")
-    still = [str(p) for p in missing if not (p / "sequence.json").exists()]
-    if still:
-        raise FileNotFoundError(f"sequence folders {still} do not exist and no data.renders entry produces them")
+    render_missing(cfg.data.renders, list(cfg.data.train) + list(cfg.data.val))
 
 
 def init_state(init: RecurrentDenoiser, target: ModelConfig, where) -> dict:

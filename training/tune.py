@@ -1,6 +1,6 @@
 """Gradient-descent tuning of a classical filter's parameters (``rtdenoise tune CONFIG --out DIR``).
 
-The loss (issue 5's terms) is backpropagated through T frames of the filter's temporal history (BPTT). Every
+The training loss (docs/LOSSES.md) is backpropagated through T frames of the filter's temporal history (BPTT). Every
 tuned knob is kept inside its range by a sigmoid parametrisation: value = lo + (hi - lo) sigmoid(raw).
 Which parameters get true gradients (docs/TUNING.md): knobs that enter the arithmetic (blend weights, edge-stopping
 scales, tolerances when the soft reprojection tests are on, ``temperature`` > 0). Discrete settings (level counts,
@@ -22,14 +22,18 @@ from typing import Literal
 import numpy as np
 import torch
 import yaml
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 from torch import nn
+
+from rtdenoise.config import Strict
+from rtdenoise.data_gen.missing import RenderSpec
+from rtdenoise.denoise import METHODS
 
 from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.sequence import Sequence
 
 from .checkpoint import load_checkpoint, save_checkpoint
-from .config import RenderSpec, RunConfig, dump_config, load_config
+from .config import RunConfig, dump_config, load_config
 from .losses import DenoiseLoss, LossConfig
 from .runlog import RunLog
 from .train import frame_loss
@@ -37,24 +41,20 @@ from .train import frame_loss
 log = logging.getLogger("rtdenoise.tune")
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class TuneData(_Strict):
+class TuneData(Strict):
     train: list[Path]
     val: list[Path] = Field(default_factory=list)
     renders: list[RenderSpec] = Field(default_factory=list)
     clip_frames: int = Field(6, ge=1, description="T: frames of history backpropagated through")
 
 
-class TuneOptim(_Strict):
+class TuneOptim(Strict):
     lr: float = Field(0.05, gt=0, description="Adam step on the unconstrained (logit) parameters")
     steps: int = Field(100, ge=1)
 
 
-class TuneConfig(_Strict):
-    method: Literal["svgf", "asvgf", "relax", "bilateral"]
+class TuneConfig(Strict):
+    method: Literal[METHODS]  # type: ignore[valid-type]
     learn: list[str] | None = Field(None, description="knobs to tune (default: every knob); others frozen")
     bounds: dict[str, tuple[float, float]] = Field(default_factory=dict, description="override a knob's range")
     init: Path | None = Field(None, description="params YAML to start from (default: shipped defaults)")

@@ -1,4 +1,4 @@
-"""``rtdenoise info``: versions, Mitsuba variants, threads and which stages are built."""
+"""``rtdenoise info``: versions, Mitsuba variants, threads, the commands and where the shipped files are."""
 
 from __future__ import annotations
 
@@ -17,8 +17,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from . import __version__
-    from .cli import COMMANDS, _load
+    from rtdenoise import __version__
+    from .cli import COMMANDS
+    from .resources import CHECKPOINTS, CONFIGS
 
     print(f"rtdenoise {__version__} on Python {platform.python_version()}, {platform.machine()}")
     for p in PACKAGES:
@@ -31,5 +32,8 @@ def run(args: argparse.Namespace) -> int:
         import mitsuba as mi
 
         print(f"  mitsuba variants {mi.variants()}")
-    print("commands: " + ", ".join(f"{n}{'' if _load(n) else ' (not built)'}" for n in COMMANDS))
+    print(f"  checkpoints      {CHECKPOINTS} ({len(list(CHECKPOINTS.glob('*.pt')))} .pt, "
+          f"{len(list(CHECKPOINTS.glob('*.onnx')))} .onnx)")
+    print(f"  configs          {CONFIGS}")
+    print("commands: " + ", ".join(COMMANDS))
     return 0

@@ -1,10 +1,11 @@
 """``rtdenoise bench CONFIG --out DIR``: every method on the same frames, in one run, quality and cost side by side.
 
-For each sequence and each method that applies to its scale: the issue-2 metrics per frame and mean, ms/frame
+For each sequence and each method that applies to its scale: the metrics of ``rtdenoise eval`` (PSNR, SSIM, relMSE,
+HDR-FLIP, temporal error) per frame and mean, ms/frame
 (median over every frame of ``repeats`` passes), peak memory (a fresh subprocess per method and input size:
 peak RSS of a full pass over the RSS before it, after a warm-up frame), MAC per output pixel where defined. Writes ``results.json``,
-``results.csv``, ``tables.md``, ``pareto.png`` and ``crops/<sequence>.png``; ``report.html`` when the report
-stage is built. This module is a composition root (it reaches every stage lazily through rtdenoise.methods).
+``results.csv``, ``tables.md``, ``pareto.png``, ``crops/<sequence>.png`` and ``report.html``. The sequences the
+config lists are rendered first where missing (``renders:``, :func:`rtdenoise.data_gen.missing.render_missing`).
 """
 
 from __future__ import annotations
@@ -21,22 +22,21 @@ import time
 from pathlib import Path
 
 import torch
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
-from .evaluate import evaluate_frames
+from rtdenoise.config import Strict, load_config
+from rtdenoise.data_gen.missing import RenderSpec, render_missing
+from rtdenoise.evaluate import evaluate_frames
 from .methods import METHODS, default_model_path, run_method
-from .sequence import Sequence, write_json_atomic
+from .resources import shipped_model
+from rtdenoise.sequence import Sequence, write_json_atomic
 
-log = logging.getLogger("rtdenoise.bench")
-# Published cost of OIDN's U-Net per pixel (shared/reference/ALGORITHMS.md); fast/high are not published there.
+log = logging.getLogger("rtdenoise.app.bench")
+# OIDN balanced's U-Net: ~0.92 M parameters, ~125k MAC per pixel (docs/MODELS.md size table); fast/high: no figure.
 OIDN_MACS = {"oidn-balanced": 125_000}
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class MethodSpec(_Strict):
+class MethodSpec(Strict):
     name: str = Field(description="label in tables and plots")
     method: str = Field(description=f"one of {METHODS}")
     params: Path | None = Field(None, description="classical: params YAML (e.g. a tuning result)")
@@ -50,12 +50,7 @@ class MethodSpec(_Strict):
                       "(rtdenoise.denoise.taa, Falcor's defaults); its time is included")
 
 
-class RenderSpec(_Strict):
-    config: Path
-    out: Path
-
-
-class BenchConfig(_Strict):
+class BenchConfig(Strict):
     sequences: list[Path]
     renders: list[RenderSpec] = Field(default_factory=list, description="render missing sequences first")
     methods: list[MethodSpec] = Field(min_length=1, description="at least one method")
@@ -71,8 +66,6 @@ class BenchConfig(_Strict):
 
 
 def load_bench_config(path: Path, overrides=()) -> BenchConfig:
-    from rtdenoise.training.config import load_config
-
     return load_config(path, overrides, schema=BenchConfig)
 
 
@@ -89,7 +82,7 @@ def macs_of(spec: MethodSpec, seq: Sequence) -> float | None:
         from rtdenoise.models.infer import load_model
         from rtdenoise.models.network import macs_per_output_pixel
 
-        m = load_model(spec.model or default_model_path(seq.meta.scale))
+        m = load_model(shipped_model(spec.model) if spec.model else default_model_path(seq.meta.scale))
         return macs_per_output_pixel(m, tuple(seq.meta.input_size))
     return OIDN_MACS.get(spec.method)
 
@@ -114,7 +107,7 @@ def run_one(spec: MethodSpec, seq: Sequence, repeats: int, with_flip: bool, flip
 
 def memory_probe(spec: MethodSpec, seq_dir: Path, threads: int) -> float | None:
     """Peak RSS (MiB) a method adds over the loaded frames, in a fresh process (CPU has no allocator counter)."""
-    cmd = [sys.executable, "-m", "rtdenoise.bench", "--probe", spec.model_dump_json(), str(seq_dir), str(threads)]
+    cmd = [sys.executable, "-m", "rtdenoise.app.bench", "--probe", spec.model_dump_json(), str(seq_dir), str(threads)]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     if r.returncode != 0:
         log.warning("memory probe of %s failed: %s", spec.name, r.stderr[-500:])
@@ -151,7 +144,7 @@ def save_crops(path: Path, seq: Sequence, outs: dict[str, list[torch.Tensor]], f
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .metrics import tonemap
+    from rtdenoise.metrics import tonemap
 
     frame = frame % len(seq)
     ref = seq.reference(frame).color
@@ -173,7 +166,7 @@ def save_crops(path: Path, seq: Sequence, outs: dict[str, list[torch.Tensor]], f
 
 def save_frame_pngs(folder: Path, seq: Sequence, outs: dict[str, list[torch.Tensor]]) -> None:
     """Tonemapped PNG of every output frame and reference: frames/<sequence>/<method|reference>/NNNN.png."""
-    from .output import save_png
+    from rtdenoise.output import save_png
 
     for i in range(len(seq)):
         save_png(folder / "reference" / f"{i:04d}.png", seq.reference(i).color)
@@ -282,12 +275,7 @@ def tables_md(rows: list[dict]) -> str:
 def bench(cfg: BenchConfig, out: Path) -> dict:
     torch.set_num_threads(cfg.threads)
     out.mkdir(parents=True, exist_ok=True)
-    from rtdenoise.cli import main as cli_main
-
-    for spec in cfg.renders:
-        if any(not (p / "sequence.json").exists() for p in cfg.sequences if p.parent.resolve() == spec.out.resolve()):
-            if cli_main(["render", str(spec.config), "--out", str(spec.out)]) != 0:
-                raise RuntimeError(f"rendering {spec.config} failed")
+    render_missing(cfg.renders, cfg.sequences)
     rows, results = [], {}
     mem_cache: dict[tuple, float | None] = {}
     t0 = time.perf_counter()

@@ -7,7 +7,8 @@ A method yields, per frame, (index, output (1, 3, Ho, Wo) at output_size, millis
 - ``onnx``: an exported model run by onnxruntime (``--model FILE.onnx``), carrying its state between frames;
 - ``oidn-fast|balanced|high``: Intel Open Image Denoise (+ bicubic when upscaling);
 - ``noisy``: the input itself (bicubic when upscaling), the floor every method must beat.
-This module is a composition root: it reaches the stages lazily.
+A model path that does not exist but names a shipped checkpoint (``default_x1.onnx``) is read from the package
+data (:mod:`rtdenoise.app.resources`).
 """
 
 from __future__ import annotations
@@ -24,10 +25,10 @@ import torch
 import torch.nn.functional as F
 from tqdm import tqdm
 
-from .output import OutputWriter
-from .sequence import Sequence
+from rtdenoise.output import OutputWriter
+from rtdenoise.sequence import Sequence
 
-log = logging.getLogger("rtdenoise.methods")
+log = logging.getLogger("rtdenoise.app.methods")
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_MODELS = ROOT / "models" / "checkpoints"
 CLASSICAL = ("bilateral", "svgf", "asvgf", "relax")
@@ -109,6 +110,7 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
 
         if model is None:
             raise ValueError("method onnx needs --model FILE.onnx")
+        model = shipped_model(model)
         sess = OnnxStep(model)
         if sess.kind == "filter":
             from rtdenoise.denoise.common.upsample import to_output_size
@@ -137,7 +139,7 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
     if method == "neural":
         from rtdenoise.models.infer import load_model, model_channels
 
-        path = Path(model) if model else default_model_path(seq.meta.scale)
+        path = shipped_model(model) if model else default_model_path(seq.meta.scale)
         if not path.exists():
             have = available_default_scales()
             raise FileNotFoundError(f"{path}: no model for scale {seq.meta.scale:g}; committed defaults exist for "

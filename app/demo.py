@@ -1,4 +1,4 @@
-"""``make demo``: the whole pipeline on a built-in default, as far as it is built.
+"""``make demo``: the whole pipeline on a built-in default.
 
 render the smoke sequences (configs/data/smoke.yaml) -> validate them -> tune SVGF for a few steps
 (configs/tune/smoke.yaml) -> bench every method, the tuned SVGF and the committed networks included
@@ -13,10 +13,10 @@ import sys
 import time
 from pathlib import Path
 
-from .cli import _load, main as cli_main
-from .validate import validate_sequence
+from rtdenoise.validate import validate_sequence
 
-ROOT = Path(__file__).resolve().parent.parent
+from .cli import main as cli_main
+from .resources import CONFIGS
 log = logging.getLogger("rtdenoise.demo")
 
 
@@ -35,7 +35,7 @@ def main(argv: list[str] | None = None) -> int:
     t_all = time.perf_counter()
 
     t = step("render the smoke sequences (Mitsuba 3)")
-    if cli_main(["render", str(ROOT / "configs/data/smoke.yaml"), "--out", str(data)]) != 0:
+    if cli_main(["render", str(CONFIGS / "data/smoke.yaml"), "--out", str(data)]) != 0:
         return 1
     seqs = sorted(p.parent for p in data.glob("*/sequence.json"))
     print(f"{len(seqs)} sequences in {time.perf_counter() - t:.1f} s -> {data}")
@@ -48,14 +48,13 @@ def main(argv: list[str] | None = None) -> int:
             return 1
 
     tuned = out / "tune_svgf"
-    if _load("tune") is not None:
-        t = step("tune SVGF by gradient descent (a few steps)")
-        rc = cli_main(["tune", str(ROOT / "configs/tune/smoke.yaml"), "--out", str(tuned),
-                       "--set", f"data.train=[{data / 'smoke_x1'}]", "--set", f"data.val=[{data / 'smoke_x1'}]",
-                       "--set", "data.renders=[]"])
-        if rc != 0:
-            return 1
-        print(f"tuned in {time.perf_counter() - t:.1f} s -> {tuned / 'params.yaml'}")
+    t = step("tune SVGF by gradient descent (a few steps)")
+    rc = cli_main(["tune", str(CONFIGS / "tune/smoke.yaml"), "--out", str(tuned),
+                   "--set", f"data.train=[{data / 'smoke_x1'}]", "--set", f"data.val=[{data / 'smoke_x1'}]",
+                   "--set", "data.renders=[]"])
+    if rc != 0:
+        return 1
+    print(f"tuned in {time.perf_counter() - t:.1f} s -> {tuned / 'params.yaml'}")
 
     t = step("bench every method side by side")
     bench_out = out / "bench"
@@ -63,13 +62,13 @@ def main(argv: list[str] | None = None) -> int:
     if (tuned / "params.yaml").exists():
         from .bench import load_bench_config
 
-        cfg = load_bench_config(ROOT / "configs/bench/smoke.yaml", overrides)
+        cfg = load_bench_config(CONFIGS / "bench/smoke.yaml", overrides)
         methods = [m.model_dump(mode="json") for m in cfg.methods]
         methods.append({"name": "svgf-tuned", "method": "svgf", "params": str(tuned / "params.yaml")})
         import yaml
 
         overrides.append("methods=" + yaml.safe_dump(methods, default_flow_style=True).strip())
-    if cli_main(["bench", str(ROOT / "configs/bench/smoke.yaml"), "--out", str(bench_out), *sum((["--set", o] for o in overrides), [])]) != 0:
+    if cli_main(["bench", str(CONFIGS / "bench/smoke.yaml"), "--out", str(bench_out), *sum((["--set", o] for o in overrides), [])]) != 0:
         return 1
     import csv
 

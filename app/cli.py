@@ -1,7 +1,9 @@
 """The one CLI: ``rtdenoise {render, validate, denoise, eval, train, tune, export, bench, info}``.
 
-Each subcommand lives in the stage that owns it as a module with ``add_arguments(parser)`` and ``run(args) -> int``.
-A subcommand whose stage is not built yet says so and exits 2.
+Each subcommand is a module with ``add_arguments(parser)`` and ``run(args) -> int``; the stage that owns the work
+defines it (``rtdenoise.data_gen.cli`` for render, ``rtdenoise.training.cli`` for train, ...), the front-end the
+ones that span stages (denoise, bench, info). Modules are imported when the parser is built, and each keeps its
+heavy imports (Mitsuba, onnxruntime) inside ``run`` so that ``rtdenoise --help`` stays fast.
 """
 
 from __future__ import annotations
@@ -15,24 +17,19 @@ import sys
 COMMANDS: dict[str, tuple[str, str]] = {
     "render": ("rtdenoise.data_gen.cli", "render noisy/reference sequences with Mitsuba 3 from a config"),
     "validate": ("rtdenoise.validate", "check a sequence folder against format v1; exit 1 on a problem"),
-    "denoise": ("rtdenoise.methods", "run a denoiser (classical, neural or ONNX) over a sequence"),
+    "denoise": ("rtdenoise.app.methods", "run a denoiser (classical, neural or ONNX) over a sequence"),
     "eval": ("rtdenoise.evaluate", "score a denoiser output folder against a sequence's references"),
     "train": ("rtdenoise.training.cli", "train the recurrent denoise+upscale network from a YAML config"),
     "tune": ("rtdenoise.training.tune_cli", "tune a classical filter's parameters by gradient descent"),
     "export": ("rtdenoise.export.cli", "export a network or a classical filter step to ONNX"),
-    "bench": ("rtdenoise.bench", "measure every method's cost and quality side by side; HTML report"),
-    "info": ("rtdenoise.info", "print versions, Mitsuba variants, torch threads, what is built"),
+    "bench": ("rtdenoise.app.bench", "measure every method's cost and quality side by side; HTML report"),
+    "info": ("rtdenoise.app.info", "print versions, Mitsuba variants, torch threads, the commands"),
 }
 
 
-def _load(name: str):
-    module, _ = COMMANDS[name]
-    try:
-        return importlib.import_module(module)
-    except ModuleNotFoundError as e:
-        if e.name and (e.name == module or module.startswith(e.name + ".")):
-            return None
-        raise
+def command_module(name: str):
+    """The module implementing subcommand ``name``."""
+    return importlib.import_module(COMMANDS[name][0])
 
 
 def build_parser() -> tuple[argparse.ArgumentParser, dict]:
@@ -41,12 +38,8 @@ def build_parser() -> tuple[argparse.ArgumentParser, dict]:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     modules = {}
     for name, (_, help_) in COMMANDS.items():
-        mod = _load(name)
-        p = sub.add_parser(name, help=help_ + ("" if mod else " [not built yet]"), description=help_)
-        if mod is not None:
-            mod.add_arguments(p)
-        else:
-            p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+        mod = command_module(name)
+        mod.add_arguments(sub.add_parser(name, help=help_, description=help_))
         modules[name] = mod
     return parser, modules
 
@@ -58,14 +51,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
-    mod = modules[args.command]
-    if mod is None:
-        print(f"rtdenoise {args.command}: not built yet (see the open issues); nothing was done", file=sys.stderr)
-        return 2
-    from .errors import ConfigError, FormatError, TrainingCollapsed
+    from rtdenoise.errors import ConfigError, FormatError, TrainingCollapsed
 
     try:
-        return int(mod.run(args) or 0)
+        return int(modules[args.command].run(args) or 0)
     except (FormatError, ConfigError, FileNotFoundError, TrainingCollapsed) as e:
         # bad input at the edge: one line that names the file/key, no traceback
         print(f"rtdenoise {args.command}: error: {e}", file=sys.stderr)

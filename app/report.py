@@ -25,16 +25,15 @@ from pathlib import Path
 
 import numpy as np
 
+from .resources import REPORT_ASSETS, cache_dir
+
 log = logging.getLogger("rtdenoise.report")
-ROOT = Path(__file__).resolve().parent.parent
-ASSETS = ROOT / "report"
-ORT_DIST = ASSETS / "node_modules" / "onnxruntime-web" / "dist"
-CACHE = ROOT / "out" / "cache" / "report"
+ASSETS = REPORT_ASSETS
 LIVE_SIZE = 64  # live panel crop (W = H), input pixels
 LIVE_FRAMES = 4  # frames of recurrence the page runs (the first one has no history)
 LIVE_LEVELS = (1, 2, 3, 4, 5)
-# the sliders: label -> SVGF knob (docs name them after the paper: phi_color, phi_normal, alpha)
-SLIDERS = {"phi_color": "sigma_l", "phi_normal": "sigma_n", "alpha": "alpha_color"}
+# the live panel's sliders: SVGF knobs (the paper's phi_color, phi_normal and alpha), named as in svgf.Params
+SLIDERS = ("sigma_l", "sigma_n", "alpha_color")
 METRICS = (("psnr", "PSNR dB", "{:.2f}"), ("ssim", "SSIM", "{:.3f}"), ("flip", "FLIP", "{:.3f}"),
            ("temporal", "temporal", "{:.4f}"))
 
@@ -140,13 +139,25 @@ def _js_assign(path: Path, name: str, value) -> None:
     path.write_text(f"window.{name} = {json.dumps(value)};\n")
 
 
-def ort_dist() -> Path:
-    """onnxruntime-web's dist folder, installed from report/package-lock.json with ``npm ci`` when missing."""
-    if not (ORT_DIST / "ort.wasm.min.js").exists():
+def node_modules(package: str) -> Path:
+    """``package``'s folder, installed with ``npm ci`` from the shipped package-lock.json into the cache
+    (:func:`~rtdenoise.app.resources.cache_dir`) when missing or when the lock file changed."""
+    root = cache_dir() / "report-npm"
+    lock = (ASSETS / "package-lock.json").read_bytes()
+    installed = root / "package-lock.json"
+    if not (root / "node_modules" / package).exists() or not installed.exists() or installed.read_bytes() != lock:
         if shutil.which("npm") is None:
-            raise RuntimeError("onnxruntime-web is not installed and npm is absent (cd report && npm ci)")
-        subprocess.run(["npm", "ci", "--no-audit", "--no-fund"], cwd=ASSETS, check=True, capture_output=True)
-    return ORT_DIST
+            raise RuntimeError(f"{package} is not installed and npm is absent")
+        root.mkdir(parents=True, exist_ok=True)
+        shutil.copy(ASSETS / "package.json", root / "package.json")
+        installed.write_bytes(lock)
+        subprocess.run(["npm", "ci", "--no-audit", "--no-fund"], cwd=root, check=True, capture_output=True)
+    return root / "node_modules" / package
+
+
+def ort_dist() -> Path:
+    """onnxruntime-web's dist folder (:func:`node_modules`)."""
+    return node_modules("onnxruntime-web") / "dist"
 
 
 def live_graphs(levels: tuple[int, ...] = LIVE_LEVELS) -> dict[int, Path]:
@@ -154,13 +165,17 @@ def live_graphs(levels: tuple[int, ...] = LIVE_LEVELS) -> dict[int, Path]:
     from rtdenoise.denoise.svgf import Params
     from rtdenoise.export.onnx_filters import export_filter
 
-    # the sources the SVGF graph is traced from (not all of denoise/: other methods' edits need no re-export)
-    src = [ROOT / "export" / "onnx_filters.py", ROOT / "export" / "onnx_network.py",
-           *sorted((ROOT / "denoise" / "svgf").glob("*.py")), *sorted((ROOT / "denoise" / "common").glob("*.py"))]
+    import rtdenoise.denoise
+    import rtdenoise.export
+
+    # the sources the SVGF graph is traced from: a change to any of them re-exports
+    src = [p for pkg in (rtdenoise.export, rtdenoise.denoise) for p in sorted(Path(pkg.__file__).parent.rglob("*.py"))]
     key = hashlib.sha256(b"".join(p.read_bytes() for p in src)).hexdigest()[:12]
+    cache = cache_dir() / "report"
+    cache.mkdir(parents=True, exist_ok=True)
     paths = {}
     for n in levels:
-        p = CACHE / f"svgf_levels{n}_{key}.onnx"
+        p = cache / f"svgf_levels{n}_{key}.onnx"
         if not p.exists():
             log.info("report: exporting SVGF with %d level(s)", n)
             tmp = p.with_suffix(".tmp.onnx")
@@ -224,8 +239,6 @@ def build_live(doc: dict, assets: Path) -> list[str]:
     if not seqs:
         raise ValueError("no sequence in the bench config")
     seq_dir = Path(seqs[0])
-    if not seq_dir.is_absolute():
-        seq_dir = (ROOT / seq_dir) if not seq_dir.exists() else seq_dir
     dist = ort_dist()
     shutil.copy(dist / "ort.wasm.min.js", assets / "ort.wasm.min.js")
     _js_assign(assets / "ort_glue.js", "ORT_GLUE", blob_glue((dist / "ort-wasm-simd-threaded.mjs").read_text()))
@@ -234,9 +247,9 @@ def build_live(doc: dict, assets: Path) -> list[str]:
     data = live_inputs(seq_dir)
     p = Params()
     knobs = {}
-    for label, k in SLIDERS.items():
+    for k in SLIDERS:
         f = next(f for f in dataclasses.fields(Params) if f.name == k)
-        knobs[label] = {"knob": k, "default": float(getattr(p, k)), "range": list(f.metadata["range"]),
+        knobs[k] = {"knob": k, "default": float(getattr(p, k)), "range": list(f.metadata["range"]),
                         "doc": f.metadata["doc"]}
     levels = tuple(sorted(doc.get("config", {}).get("live_levels") or LIVE_LEVELS))
     graphs = live_graphs(levels)
