@@ -90,6 +90,54 @@ class CameraPath:
 
 
 @dataclass(frozen=True)
+class CameraCuts:
+    """Shots joined by hard cuts: shot k runs from frame ``starts[k]`` on, evaluated at its own time t - starts[k].
+
+    At a cut the previous frame's camera belongs to another shot, unrelated to this one; motion vectors stay
+    defined as everywhere (docs/FORMAT.md): the surface point projected with the previous camera. One field of
+    view for all shots (the renderer reads one ``fov_x`` per sequence); ``near`` / ``far`` of the first shot.
+    """
+
+    shots: tuple[CameraPath, ...]
+    starts: tuple[float, ...]  # starts[0] == 0, increasing
+
+    def __post_init__(self):
+        if len(self.shots) != len(self.starts) or not self.shots or self.starts[0] != 0 or list(self.starts) != sorted(set(self.starts)):
+            raise ValueError(f"camera cuts: {len(self.shots)} shots need as many increasing starts from 0, got {self.starts}")
+
+    @property
+    def kind(self) -> str:
+        return "cuts"
+
+    @property
+    def fov_x(self) -> float:
+        return self.shots[0].fov_x
+
+    @property
+    def near(self) -> float:
+        return self.shots[0].near
+
+    @property
+    def far(self) -> float:
+        return self.shots[0].far
+
+    def shot(self, t: float) -> int:
+        return max(k for k, s in enumerate(self.starts) if s <= t)
+
+    def to_world(self, t: float) -> np.ndarray:
+        k = self.shot(t)
+        return self.shots[k].to_world(t - self.starts[k])
+
+    def cuts(self, frames: int) -> list[int]:
+        """The frames whose previous frame belongs to another shot."""
+        return [int(s) for s in self.starts[1:] if s < frames]
+
+    def moves(self, frames: int) -> bool:
+        m0 = self.to_world(0)
+        return any(not np.array_equal(m0, self.to_world(t)) for t in range(1, frames))
+
+
+@dataclass(frozen=True)
 class Motion:
     """Rigid animation applied on top of an object's placement: M(t) = A(t) @ placement.
 

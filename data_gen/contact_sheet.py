@@ -3,7 +3,8 @@
     python -m rtdenoise.data_gen.contact_sheet OUT/smoke_x1 docs/img/data/smoke.png [--frames 0 2] [--tile 64]
 
 Radiance is tonemapped (x/(1+x), sRGB, as rtdenoise.output); normals as 0.5 + 0.5 n; motion as a flow colour wheel
-(hue = direction, saturation = length / the sheet's largest motion); depth as 1 - depth/max (near = bright).
+(hue = direction, saturation = length / the sheet's largest on-screen motion; black = off-screen, longer than the
+frame); depth as 1 - depth/max (near = bright).
 """
 
 from __future__ import annotations
@@ -46,7 +47,11 @@ def flow_colour(motion: np.ndarray, max_len: float) -> np.ndarray:
 def contact_sheet(path: str | Path, frames: list[int] | None = None, tile: int = 64) -> np.ndarray:
     seq = Sequence(path)
     frames = frames if frames is not None else sorted({0, len(seq) // 2, len(seq) - 1})
-    max_motion = max(float(np.abs(seq.frame(t, ["motion"]).motion.numpy()).max()) for t in frames)
+    w, h = seq.meta.input_size
+    # motion longer than the frame lands off-screen (a cut, a point behind the previous camera): drawn black and
+    # left out of the normalisation, so it does not wash out the rest of the sheet
+    lengths = [np.hypot(*seq.frame(t, ["motion"]).motion[0].numpy()) for t in frames]
+    max_motion = max(float(np.max(np.where(m <= w + h, m, 0))) for m in lengths)
     rows = []
     for t in frames:
         f = seq.frame(t, ["color", "albedo", "normal", "motion", "specular", "depth"])
@@ -55,7 +60,7 @@ def contact_sheet(path: str | Path, frames: list[int] | None = None, tile: int =
             "color": tonemap_srgb(f.color[0].numpy()),
             "albedo": np.clip(f.albedo[0].numpy(), 0, 1),
             "normal": np.where(np.abs(f.normal[0].numpy()).sum(0) > 0, 0.5 + 0.5 * f.normal[0].numpy(), 0.0),
-            "motion": flow_colour(f.motion[0].numpy(), max_motion),
+            "motion": np.where(np.hypot(*f.motion[0].numpy()) <= w + h, flow_colour(f.motion[0].numpy(), max_motion), 0.0),
             "specular": tonemap_srgb(f.specular[0].numpy()),
             "depth": np.repeat(np.where(depth > 0, 1 - depth / max(depth.max(), 1e-6), 0.0), 3, 0),
             "reference": tonemap_srgb(seq.reference(t).color[0].numpy()) if seq.has_references() else np.zeros((3, 4, 4)),

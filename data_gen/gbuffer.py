@@ -66,6 +66,7 @@ class Material:
     transmissive: bool  # a dielectric: its specular lobe carries reflection and refraction
     f0: tuple[float, float, float]  # normal-incidence Fresnel reflectance of the specular lobe
     roughness: float  # linear; GGX alpha = roughness^2; 0 for smooth lobes, 1 where there is no specular lobe
+    roughness_texture: object = None  # the mi.Texture of a textured alpha: roughness = sqrt(alpha(uv)) per pixel
 
 
 def _param(params, *names):
@@ -98,7 +99,40 @@ def material_of(bsdf: mi.BSDF) -> Material:
         f0 = f0 * refl
     f0 = np.broadcast_to(f0, (3,))
     roughness = float(np.sqrt(alpha[0])) if alpha is not None else 0.0
-    return Material(has_diffuse, True, transmissive, tuple(float(v) for v in f0), roughness)
+    texture = None if alpha is not None else _alpha_texture(p)
+    return Material(has_diffuse, True, transmissive, tuple(float(v) for v in f0), roughness, texture)
+
+
+def _alpha_texture(params) -> object:
+    """The texture behind a non-uniform ``alpha`` (or ``alpha_u``): the node owning its ``alpha.*`` parameters
+    (mi.traverse records each parameter's owner), or None when the BSDF has no such parameter."""
+    for prefix in ("alpha.", "alpha_u."):
+        for key in params.keys():
+            if key.startswith(prefix):
+                node = params.properties[key][2]
+                return node if isinstance(node, mi.Texture) else None
+    return None
+
+
+def textured_roughness(scene: mi.Scene, ray, object_id: np.ndarray, materials: dict[int, Material]) -> dict[int, np.ndarray]:
+    """{object id: linear roughness (N,)} of the materials with a textured alpha, sqrt(alpha) evaluated at each
+    primary hit's uv, the lookup the BSDF itself makes (valid only where ``object_id`` is that id)."""
+    textured = {i: m.roughness_texture for i, m in materials.items() if m.roughness_texture is not None}
+    if not textured or not (object_id > 0).any():
+        return {}
+    if isinstance(ray, list):  # scalar_rgb: one ray at a time
+        out = {i: np.zeros(len(ray)) for i in textured}
+        for n in np.flatnonzero(np.isin(object_id, list(textured))):
+            si = scene.ray_intersect(ray[n], mi.RayFlags.All, True, True)
+            out[int(object_id[n])][n] = float(textured[int(object_id[n])].eval_1(si, True))
+        return {i: np.sqrt(np.clip(a, 0, None)) for i, a in out.items()}
+    si = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=True)
+    out = {}
+    for i, tex in textured.items():
+        alpha = tex.eval_1(si, si.is_valid())
+        dr.eval(alpha)
+        out[i] = np.sqrt(np.clip(np.array(alpha, dtype=np.float64), 0, None))
+    return out
 
 
 def env_brdf_albedo(f0: np.ndarray, roughness: np.ndarray, n_dot_v: np.ndarray) -> np.ndarray:
@@ -164,6 +198,7 @@ def _primary_hits(scene: mi.Scene, ray, ids: dict[str, int]):
 
 def gbuffer(scene: mi.Scene, ray, cam: CameraState, ids: dict[str, int], materials: dict[int, Material]) -> GBuffer:
     v, p, n, alb, ids_np, d = _primary_hits(scene, ray, ids)
+    per_pixel = textured_roughness(scene, ray, np.where(v, ids_np, 0), materials)
     p = np.where(v, p, 0).astype(np.float32)
     n = np.where(v, n, 0).astype(np.float32)
     alb = np.where(v, np.nan_to_num(alb), 0).astype(np.float32)
@@ -181,10 +216,13 @@ def gbuffer(scene: mi.Scene, ray, cam: CameraState, ids: dict[str, int], materia
         f0[i], rough[i], spec[i], transmissive[i], has_diffuse[i] = m.f0, m.roughness, m.has_specular, m.transmissive, m.has_diffuse
     # eval_diffuse_reflectance falls back to evaluating the whole BSDF where there is no diffuse lobe: not an albedo
     alb = np.where(has_diffuse[ids_np][None], alb, 0.0).astype(np.float32)
+    rough_px = rough[ids_np]
+    for i, r in per_pixel.items():
+        rough_px = np.where(ids_np == i, r, rough_px)
     n_dot_v = np.clip(np.abs(np.sum(n.astype(np.float64) * d, 0)), 1e-4, 1.0)
-    spec_alb = env_brdf_albedo(f0[ids_np].T, rough[ids_np], n_dot_v)
+    spec_alb = env_brdf_albedo(f0[ids_np].T, rough_px, n_dot_v)
     # a dielectric's specular lobe reflects and refracts: what it carries is ~all of the light, not F
     spec_alb = np.where(transmissive[ids_np][None], 1.0, spec_alb)
     spec_alb = np.where((spec[ids_np] & v)[None], spec_alb, 0.0).astype(np.float32)
-    roughness = np.where(v, np.where(spec[ids_np], rough[ids_np], 1.0), 0.0).astype(np.float32)
+    roughness = np.where(v, np.where(spec[ids_np], rough_px, 1.0), 0.0).astype(np.float32)
     return GBuffer(v, p, n, depth, alb, spec_alb, roughness, ids_np, d)

@@ -42,6 +42,7 @@ class SceneSpec:
     camera: CameraPath
     environment: tuple[float, float, float] | None = None  # constant environment radiance
     params: dict = field(default_factory=dict)
+    envmap: np.ndarray | None = None  # (H, W, 3) float32 lat-long environment radiance (textures.sky), replaces environment
 
     # --- what the render loop and the tests ask of a scene
     def object_names(self) -> list[str]:
@@ -61,7 +62,9 @@ class SceneSpec:
                 k = o.light.scale(t)
                 s["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": [k * c for c in o.radiance]}}
             d[o.name] = s
-        if self.environment is not None:
+        if self.envmap is not None:
+            d["environment"] = {"type": "envmap", "bitmap": mi.Bitmap(np.ascontiguousarray(self.envmap, dtype=np.float32))}
+        elif self.environment is not None:
             d["environment"] = {"type": "constant", "radiance": {"type": "rgb", "value": list(self.environment)}}
         if film is not None:
             d["sensor"] = sensor_dict(self.camera.to_world(t), self.camera.fov_x, film, self.camera.near, self.camera.far)
@@ -145,13 +148,16 @@ def checker(c0, c1, tiles: float) -> dict:
 
 
 def _mitsuba_values(d):
-    """Scene specs are plain data (numpy 4x4 for transforms); Mitsuba wants ScalarTransform4f."""
+    """Scene specs are plain data (numpy 4x4 for transforms, (H, W, C) for bitmap data); Mitsuba wants
+    ScalarTransform4f and TensorXf."""
     import mitsuba as mi
 
     if isinstance(d, dict):
         return {k: _mitsuba_values(v) for k, v in d.items()}
     if isinstance(d, np.ndarray) and d.shape == (4, 4):
         return mi.ScalarTransform4f(d.tolist())
+    if isinstance(d, np.ndarray) and d.ndim == 3:
+        return mi.TensorXf(np.ascontiguousarray(d, dtype=np.float32))
     return d
 
 
@@ -354,6 +360,10 @@ FAMILIES: dict[str, Callable[..., SceneSpec]] = {
     "light_switch": light_switch,
     "random": random_scene,
 }
+
+
+# the held-out test families and random_v2 build on the helpers above and add themselves to FAMILIES
+from . import scenes_heldout, scenes_random_v2  # noqa: E402,F401
 
 
 def make_scene(family: str, seed: int = 0, params: dict | None = None, camera: CameraPath | None = None) -> SceneSpec:
