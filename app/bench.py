@@ -247,7 +247,8 @@ def tables_md(rows: list[dict]) -> str:
         rs = [r for r in rows if r["scale"] == scale]
         methods = list(dict.fromkeys(r["method"] for r in rs))
         seqs = list(dict.fromkeys(r["sequence"] for r in rs))
-        for key, fmt in (("psnr", "{:.2f}"), ("temporal", "{:.4f}"), ("ssim", "{:.3f}"), ("flip", "{:.3f}")):
+        for key, fmt in (("psnr", "{:.2f}"), ("temporal", "{:.4f}"), ("ssim", "{:.3f}"), ("flip", "{:.3f}"),
+                         ("energy", "{:.3f}")):
             if key not in rs[0]:
                 continue
             out.append(f"\n### {key} at {scale:g}x\n")
@@ -303,6 +304,7 @@ def bench(cfg: BenchConfig, out: Path) -> dict:
                          "macs_per_px": res["macs_per_px"], "full_pipeline": spec.full_pipeline,
                          "pair_key": _pair_key(spec), "contents": _contents_label(seq)})
             print(f"{p.name:<24s} {spec.name:<18s} psnr {res['mean']['psnr']:6.2f}  temporal {res['mean']['temporal']:.4f}  "
+                  f"energy {res['mean']['energy']:.3f}  "
                   f"{res['ms_per_frame_median']:8.1f} ms/frame", flush=True)
         save_crops(out / "crops" / f"{p.name}.png", seq, outs, cfg.crop_frame)
         if cfg.frame_pngs:
@@ -314,7 +316,7 @@ def bench(cfg: BenchConfig, out: Path) -> dict:
            "date": time.strftime("%Y-%m-%d %H:%M:%S"), "wall_s": time.perf_counter() - t0,
            "config": cfg.model_dump(mode="json"), "sequences": results, "scene_needs": scene_needs_rows(rows)}
     write_json_atomic(out / "results.json", doc)
-    keys = ["sequence", "family", "scale", "method", "psnr", "ssim", "relmse", "flip", "temporal", "ms_per_frame",
+    keys = ["sequence", "family", "scale", "method", "psnr", "ssim", "relmse", "flip", "temporal", "energy", "ms_per_frame",
             "peak_mib", "macs_per_px"]
     with open(out / "results.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")

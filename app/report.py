@@ -35,7 +35,7 @@ LIVE_LEVELS = (1, 2, 3, 4, 5)
 # the live panel's sliders: SVGF knobs (the paper's phi_color, phi_normal and alpha), named as in svgf.Params
 SLIDERS = ("sigma_l", "sigma_n", "alpha_color")
 METRICS = (("psnr", "PSNR dB", "{:.2f}"), ("ssim", "SSIM", "{:.3f}"), ("flip", "FLIP", "{:.3f}"),
-           ("temporal", "temporal", "{:.4f}"))
+           ("temporal", "temporal", "{:.4f}"), ("energy", "energy", "{:.3f}"))
 
 
 def write_report(out_dir: str | Path, doc: dict) -> Path:
@@ -87,7 +87,8 @@ def tables_html(doc: dict) -> str:
         for k, _, _ in cols:
             vals = [r["mean"][k] for r in rows.values() if _finite(r["mean"].get(k))]
             if vals:
-                best[k] = min(vals) if k in ("flip", "temporal", "relmse") else max(vals)
+                best[k] = (min(vals, key=lambda v: abs(v - 1.0)) if k == "energy"
+                           else min(vals) if k in ("flip", "temporal", "relmse") else max(vals))
         head = "".join(f"<th>{html.escape(label)}</th>" for _, label, _ in cols)
         body = []
         for m, r in rows.items():

@@ -1,6 +1,8 @@
 """``rtdenoise eval OUT --reference SEQ``: score a denoiser output folder against a sequence's references.
 
 Writes ``OUT/metrics.json`` (per frame and mean) and ``OUT/metrics.csv`` (one row per frame) and prints the means.
+``energy`` is mean output / mean reference (linear HDR; per frame, and over the whole sequence as the ratio of the
+sums): 1 keeps the reference's brightness, below 1 loses light.
 """
 
 from __future__ import annotations
@@ -41,6 +43,10 @@ def evaluate_frames(outputs: Iterable[torch.Tensor], seq: Sequence, with_flip: b
     mean = {k: float(torch.tensor([f[k] for f in per_frame if k in f], dtype=torch.float64).mean()) for k in keys}
     if len(per_frame) > 1:  # frame 0 has no temporal term
         mean["temporal"] = float(sum(f["temporal"] for f in per_frame[1:]) / (len(per_frame) - 1))
+    # energy of the sequence: its mean output over its mean reference (a dark frame does not dominate, as it would
+    # in a mean of per-frame ratios)
+    total_ref = sum(f["mean_reference"] for f in per_frame)
+    mean["energy"] = sum(f["mean_output"] for f in per_frame) / total_ref if total_ref > 0 else float("nan")
     return {"sequence": str(seq.path), "frames": len(per_frame), "mean": mean, "per_frame": per_frame}
 
 

@@ -83,7 +83,13 @@ def temporal_error(out_t: Tensor, out_prev: Tensor, ref_t: Tensor, ref_prev: Ten
     return d.abs().flatten(1).mean(1)
 
 
-METRICS = ("psnr", "ssim", "relmse", "flip", "temporal")
+def mean_radiance(x: Tensor) -> Tensor:
+    """Mean linear radiance of each frame (non-finite values as 0): the numerator and denominator of ``energy``."""
+    return sanitize(x).flatten(1).mean(1)
+
+
+METRICS = ("psnr", "ssim", "relmse", "flip", "temporal", "energy")
+# energy = mean output / mean reference (linear HDR): best at 1, so neither higher nor lower is better
 HIGHER_IS_BETTER = {"psnr": True, "ssim": True, "relmse": False, "flip": False, "temporal": False}
 
 
@@ -94,7 +100,10 @@ def frame_metrics(x: Tensor, ref: Tensor, prev: tuple[Tensor, Tensor] | None = N
         "ssim": ssim(x, ref).item(),
         "relmse": relmse(x, ref).item(),
         "temporal": 0.0 if prev is None else temporal_error(x, prev[0], ref, prev[1]).item(),
+        "mean_output": mean_radiance(x).item(),
+        "mean_reference": mean_radiance(ref).item(),
     }
+    m["energy"] = m["mean_output"] / m["mean_reference"] if m["mean_reference"] > 0 else float("nan")
     if with_flip:
         m["flip"] = flip(x, ref).item()
     return m

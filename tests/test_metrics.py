@@ -89,3 +89,22 @@ def test_nonfinite_outputs_score_badly_not_nan(ref):
     for v in M.frame_metrics(x, ref).values():
         assert math.isfinite(v)
     assert M.psnr(x, ref).item() < 60
+
+
+def test_energy_is_mean_output_over_mean_reference_per_frame_and_over_the_sequence(conformance_dir):
+    from rtdenoise.evaluate import evaluate_frames
+
+    seq = Sequence(conformance_dir / "room_x1")
+    refs = [seq.reference(i).color for i in range(len(seq))]
+    gains = [1.0, 0.5, 2.0, 1.0]
+    outs = [g * r for g, r in zip(gains, refs)]
+    outs[3] = outs[3].clone()
+    outs[3][..., 0, 0] = float("nan")  # a non-finite pixel counts as black, never as NaN energy
+    res = evaluate_frames(outs, seq, with_flip=False)
+    per = [f["energy"] for f in res["per_frame"]]
+    assert per[:3] == pytest.approx(gains[:3], rel=1e-5)
+    assert 0.99 < per[3] < 1.0
+    means = [r.mean().item() for r in refs]
+    expected = sum(g * m for g, m in zip(gains, means)) / sum(means)  # ratio of the sums, not a mean of ratios
+    assert res["mean"]["energy"] == pytest.approx(expected, rel=1e-3)
+    assert M.frame_metrics(refs[0], refs[0], with_flip=False)["energy"] == pytest.approx(1.0, abs=1e-6)
