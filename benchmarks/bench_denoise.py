@@ -134,7 +134,7 @@ def run_benchmark(args) -> None:
                     specs.append((f"{m} -> 2x, factors at input size", {"method": m, "size": SIZES[size],
                                                                         "mode": "eager", "scale": 2,
                                                                         "params": {"factors_at_output": False}}))
-    if "remodulation" in rows:  # what the supersampled remodulation factors cost (denoise/common/remodulation.py)
+    if "remodulation" in rows:  # what the supersampled remodulation factors cost (denoise/common/modulation.py)
         for size in args.sizes.split(","):
             for m in ("svgf", "asvgf", "relax"):
                 if m in methods:
@@ -230,14 +230,14 @@ def level_costs(args) -> None:
 
     from rtdenoise.denoise.asvgf import Params
     from rtdenoise.denoise.asvgf.adaptive_atrous import dense_masked_level, sparse_level
-    from rtdenoise.denoise.common.inputs import prepare
+    from rtdenoise.denoise.common.modulation import demodulate
     from rtdenoise.denoise.synthetic import synthetic_frame
 
     torch.set_num_threads(args.threads)
     w, h = SIZES[args.sizes.split(",")[0]]
     p = Params()
-    prep = prepare(synthetic_frame(w, h), p.max_radiance, p.albedo_eps)
-    var = (prep.illumination.mean(1, keepdim=True) * 0.5) ** 2
+    demod = demodulate(synthetic_frame(w, h), p.max_radiance, p.albedo_eps)
+    var = (demod.illumination.mean(1, keepdim=True) * 0.5) ** 2
     g = torch.Generator().manual_seed(0)
     print(f"| active fraction | dense level ms | compacted level ms | ({w}x{h}, level 2, {args.threads} thread) |")
     print("|---|---|---|---|")
@@ -246,8 +246,8 @@ def level_costs(args) -> None:
             mask = torch.rand(var.shape, generator=g) < frac
             active = torch.nonzero(mask.reshape(-1)).squeeze(1)
             res = []
-            for fn in (lambda: dense_masked_level(prep.illumination, var, prep.guide, p, 2, mask),
-                       lambda: sparse_level(prep.illumination, var, prep.guide, p, 2, active)):
+            for fn in (lambda: dense_masked_level(demod.illumination, var, demod.guide, p, 2, mask),
+                       lambda: sparse_level(demod.illumination, var, demod.guide, p, 2, active)):
                 fn()
                 ts = []
                 for _ in range(5):

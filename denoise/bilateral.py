@@ -26,9 +26,9 @@ from torch import Tensor
 
 from rtdenoise.frame import Frame
 
-from .common.inputs import output_size, prepare, remodulated, samples_per_pixel
+from .common.inputs import samples_per_pixel
+from .common.modulation import demodulate, remodulate
 from .common.params import ParamsBase, knob, setting
-from .common.upsample import to_output_size
 
 NAME = "bilateral"
 CHANNELS = ("color", "albedo", "specular_albedo", "normal", "depth")
@@ -65,23 +65,24 @@ def channels(contents, present) -> list[str]:
 
 def step(frame: Frame, state: State | None, params: Params) -> tuple[Tensor, State]:
     """Denoise ``frame`` (needs color, depth, normal; albedo/emission when present) -> ((B, 3, H_out, W_out), State)."""
-    prep = prepare(frame, params.max_radiance, params.albedo_eps, specular_in_albedo=params.specular_in_albedo)
-    g = prep.guide
+    demod = demodulate(frame, params.max_radiance, params.albedo_eps, specular_in_albedo=params.specular_in_albedo)
+    g = demod.guide
     # log depth: |log z_p - log z_q| ~ the relative depth difference, scale-free along the view axis
     logz = torch.log(g.depth.clamp_min(1e-6)) * g.hit
     # background is pushed far away in guidance space so no surface pixel averages it in (and vice versa)
     bg = (1 - g.hit) * 1e4
-    guidance = torch.cat([prep.factor * g.hit / params.sigma_albedo + bg, g.normal / params.sigma_normal + bg,
+    guidance = torch.cat([demod.factor * g.hit / params.sigma_albedo + bg, g.normal / params.sigma_normal + bg,
                           logz / params.sigma_depth + bg], 1)
-    b = prep.color.shape[0]
+    b = demod.color.shape[0]
     k = int(params.kernel_size) | 1
-    sig_s = (params.sigma_space * torch.ones(b, 2, dtype=prep.cdt))
-    one = torch.ones(b, dtype=prep.cdt)
-    blurred = KF.joint_bilateral_blur(prep.illumination, guidance, k, one, sig_s, border_type="reflect")
+    sig_s = (params.sigma_space * torch.ones(b, 2, dtype=demod.compute_dtype))
+    one = torch.ones(b, dtype=demod.compute_dtype)
+    blurred = KF.joint_bilateral_blur(demod.illumination, guidance, k, one, sig_s, border_type="reflect")
     spp = samples_per_pixel(frame)
-    kept = spp / (spp + params.noise_to_bias.to(prep.cdt))
-    out = remodulated(blend_compressed(blurred, prep.illumination, kept), prep, params.albedo_eps)
-    return to_output_size(out, output_size(frame), frame.jitter).to(prep.dtype), State()
+    kept = spp / (spp + params.noise_to_bias.to(demod.compute_dtype))
+    out, _ = remodulate([blend_compressed(blurred, demod.illumination, kept)], [demod.factor], demod.emission,
+                        demod.color, g.hit, params.albedo_eps, frame, params, None, None)
+    return out.to(demod.dtype), State()
 
 
 def blend_compressed(base: Tensor, x: Tensor, kept: Tensor) -> Tensor:

@@ -89,15 +89,15 @@ def step(color: Tensor, motion: Tensor | None, state: State | None, params: Para
         (colour (B, 3, H, W) in ``color``'s dtype, new :class:`State`).
     """
     dtype = color.dtype
-    cdt = compute_dtype(dtype)
+    work = compute_dtype(dtype)
     big = min(float(torch.finfo(dtype).max), 1e30)
-    c = torch.nan_to_num(color.to(cdt), nan=0.0, posinf=big, neginf=0.0).clamp(0.0, big)
+    c = torch.nan_to_num(color.to(work), nan=0.0, posinf=big, neginf=0.0).clamp(0.0, big)
     y = rgb_to_ycocg(_tonemap(c))
     if state is None:
         return c.to(dtype), State(y)
     h, w = c.shape[-2:]
-    m, scale = (torch.zeros_like(c[:, :2]), 1.0) if motion is None else motion_at(motion.to(cdt), (w, h))
-    hist, on = warp_previous_output(state.history.to(cdt), m, scale, mode="bicubic")
+    m, scale = (torch.zeros_like(c[:, :2]), 1.0) if motion is None else motion_at(motion.to(work), (w, h))
+    hist, on = warp_previous_output(state.history.to(work), m, scale, mode="bicubic")
     # the box always holds the current pixel: Falcor's variance box can exclude a local extremum, which is then
     # pulled towards its neighbours every frame, even on a static, noise-free image
     hist = box_clamp(hist, y, 1, params.color_box_sigma, torch.ones_like(y[:, :1]))

@@ -9,6 +9,8 @@ from pathlib import Path
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("checkpoint", nargs="?", type=Path, help="trained network: model.pt or a training checkpoint")
     p.add_argument("--method", choices=["svgf", "asvgf", "relax"], help="export a classical filter step instead")
+    p.add_argument("--scale", type=int, default=1,
+                   help="classical: output size = scale x input size, remodulated there (default 1)")
     p.add_argument("--params", type=Path, help="classical filter params YAML (default: shipped defaults)")
     p.add_argument("--bake-params", action="store_true", help="classical: bake params as constants instead of graph inputs")
     p.add_argument("--out", type=Path, required=True, help="output .onnx file")
@@ -23,7 +25,7 @@ def run(args: argparse.Namespace) -> int:
         from .onnx_filters import export_filter
 
         path = export_filter(args.method, args.out, params=args.params, bake=args.bake_params, opset=args.opset,
-                             fp16=args.fp16, dynamo=args.dynamo)
+                             fp16=args.fp16, dynamo=args.dynamo, scale=args.scale)
     else:
         if args.checkpoint is None:
             raise SystemExit("rtdenoise export: give a CHECKPOINT or --method")

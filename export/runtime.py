@@ -79,7 +79,8 @@ class OnnxStep:
     def reset_filter(self, batch: int, in_size: tuple[int, int]) -> None:
         """Zero history of a filter (metadata ``state_layout``) with prev_valid = 0."""
         w, h = in_size
-        dims = {"B": batch, "H": h, "W": w}
+        s = int(self.scale)  # the graph's output (and output-size factors) is scale x the input size
+        dims = {"B": batch, "H": h, "W": w, "Ho": h * s, "Wo": w * s}
         self.state = {n: np.zeros([dims.get(d, d) for d in spec["shape"]], self.input_dtypes[n])
                       for n, spec in self.layout.items()}
 

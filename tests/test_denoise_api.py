@@ -140,16 +140,16 @@ def test_asvgf_lambda_marks_where_shading_changed(room):
 def test_asvgf_sparse_levels_equal_dense_masked_levels(room):
     from rtdenoise.denoise.asvgf import Params
     from rtdenoise.denoise.asvgf.adaptive_atrous import dense_masked_level, sparse_level
-    from rtdenoise.denoise.common.inputs import prepare
+    from rtdenoise.denoise.common.modulation import demodulate
     f = room.frame(1).to(dtype=torch.float64)
     p = Params()
-    prep = prepare(f, p.max_radiance, p.albedo_eps, specular_in_albedo=True)
-    var = (prep.illumination.mean(1, keepdim=True) * 0.3) ** 2
-    mask = (torch.rand_like(var, generator=torch.Generator().manual_seed(0)) > 0.4) & (prep.guide.hit > 0)
+    demod = demodulate(f, p.max_radiance, p.albedo_eps, specular_in_albedo=True)
+    var = (demod.illumination.mean(1, keepdim=True) * 0.3) ** 2
+    mask = (torch.rand_like(var, generator=torch.Generator().manual_seed(0)) > 0.4) & (demod.guide.hit > 0)
     active = torch.nonzero(mask.reshape(-1)).squeeze(1)
     for level in (0, 2):
-        a, va = sparse_level(prep.illumination, var, prep.guide, p, level, active)
-        b, vb = dense_masked_level(prep.illumination, var, prep.guide, p, level, mask)
+        a, va = sparse_level(demod.illumination, var, demod.guide, p, level, active)
+        b, vb = dense_masked_level(demod.illumination, var, demod.guide, p, level, mask)
         assert float((a - b).abs().max()) < 1e-9 and float((va - vb).abs().max()) < 1e-9
 
 

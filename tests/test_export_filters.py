@@ -1,6 +1,7 @@
 """ONNX export of the classical filters (SVGF, A-SVGF with its per-pixel adaptive levels, ReLAX): history carried
-explicitly, any resolution from one file, parity with the torch step over a recurrence on real renders, params as
-graph inputs or baked (CLI), float16, the graph loading where torch cannot be imported."""
+explicitly, any resolution from one file, parity with the torch step over a recurrence on real renders at 1x and
+2x (remodulated at output size), params as graph inputs or baked (CLI), float16, the graph loading where torch
+cannot be imported."""
 
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ from torch import nn
 from rtdenoise.cli import main as cli_main
 from rtdenoise.denoise import method as method_module
 from rtdenoise.denoise.asvgf.adaptive_atrous import adaptive_atrous, dense_adaptive_atrous, level_count
-from rtdenoise.denoise.common.inputs import prepare
+from rtdenoise.denoise.common.modulation import demodulate
 from rtdenoise.denoise.runner import Denoiser
 from rtdenoise.denoise.svgf.filter_moments import estimate_variance
 from rtdenoise.denoise.svgf.reproject import temporal_accumulate
@@ -51,13 +52,13 @@ def exported(tmp_path_factory):
     """Factory: export (method, fp16, params overrides) once per module."""
     root, cache = tmp_path_factory.mktemp("onnx_filters"), {}
 
-    def make(method: str, fp16: bool = False, **overrides) -> Path:
-        key = (method, fp16, tuple(sorted(overrides.items())))
+    def make(method: str, fp16: bool = False, scale: int = 1, **overrides) -> Path:
+        key = (method, fp16, scale, tuple(sorted(overrides.items())))
         if key not in cache:
             torch.set_num_threads(1)
             p = resolve_params(method).replace(**overrides)
-            name = "_".join([method, *(["fp16"] if fp16 else []), *(f"{k}{v}" for k, v in key[2])])
-            cache[key] = export_filter(method, root / f"{name}.onnx", params=p, fp16=fp16)
+            name = "_".join([method, *(["fp16"] if fp16 else []), f"x{scale}", *(f"{k}{v}" for k, v in key[3])])
+            cache[key] = export_filter(method, root / f"{name}.onnx", params=p, fp16=fp16, scale=scale)
         return cache[key]
 
     return make
@@ -121,6 +122,21 @@ def test_filter_onnx_matches_torch_over_8_frames_at_two_resolutions(method, expo
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("method", METHODS)
+def test_filter_onnx_at_2x_matches_torch_with_output_size_factors(method, exported, render_sequence):
+    """A scale-2 graph remodulates at output size with the factors accumulated there (factors_at_output, the
+    default), as the torch step does when the sequence upscales: 8 frames at two input sizes from one file."""
+    path = exported(method, scale=2)
+    meta = {p.key: p.value for p in onnx.load(str(path)).metadata_props}
+    assert meta["scale"] == "2" and json.loads(meta["state_layout"])["prev_factors"]["shape"][2:] == ["Ho", "Wo"]
+    for w, h in RENDER_SIZES:
+        seq = render_sequence("smoke", frames=8, output_size=(2 * w, 2 * h), scale=2, reshade=True)
+        assert tuple(Sequence(seq).meta.input_size) == (w, h)
+        errs = parity(method, path, seq)
+        assert len(errs) == 8 and max(errs) <= 1e-4, (method, (w, h), errs)
+
+
+@pytest.mark.slow
 def test_relax_onnx_with_unscaled_nrd_radii_matches_torch(exported, render_sequence, conformance_dir):
     """radius_reference_height 0 with NRD's pre-pass radii (30 / 50 px; the default has the pre-pass off) and
     history-fix strides (7, 5, 4 px) at every size, so at these sizes the rounded pre-pass taps and the per-pixel
@@ -161,20 +177,20 @@ def test_dense_adaptive_atrous_equals_the_compacted_levels(conformance_dir):
     impl = method_module("asvgf")
     f = seq.frame(1, channels=impl.channels(seq.meta.contents, seq.channels), finite_gbuffers=False)
     p = impl.Params()
-    prep = prepare(f, p.max_radiance, p.albedo_eps, need_position=True, specular_in_albedo=p.specular_in_albedo)
-    illum, moments, h, _, conf = temporal_accumulate(f, prep, None, p)
-    illum, var = estimate_variance(illum, moments, h, prep.guide, p)
-    counts = level_count(illum, var, prep.guide.hit, p)
-    assert len(torch.unique(counts[prep.guide.hit > 0])) >= 3
+    demod = demodulate(f, p.max_radiance, p.albedo_eps, need_position=True, specular_in_albedo=p.specular_in_albedo)
+    illum, moments, h, _, conf = temporal_accumulate(f, demod, None, p)
+    illum, var = estimate_variance(illum, moments, h, demod.guide, p)
+    counts = level_count(illum, var, demod.guide.hit, p)
+    assert len(torch.unique(counts[demod.guide.hit > 0])) >= 3
     cases = [(counts, fb, sb) for fb in (-1, 0, 2, 4) for sb in (0.0, 0.12, 1.0)]
     cases.append((counts.clamp(max=1), 2, 0.12))  # no pixel reaches the feedback level: torch exits early
     for c, fb, sparse_below in cases:
         q = dataclasses.replace(p, sparse_below=sparse_below)
-        want, want_fb, _ = adaptive_atrous(illum, var, prep.guide, q, c, fb)
-        got, got_fb = dense_adaptive_atrous(illum, var, prep.guide, q, c, fb)
+        want, want_fb, _ = adaptive_atrous(illum, var, demod.guide, q, c, fb)
+        got, got_fb = dense_adaptive_atrous(illum, var, demod.guide, q, c, fb)
         torch.testing.assert_close(got, want, rtol=1e-5, atol=1e-6)
         torch.testing.assert_close(got_fb, want_fb, rtol=1e-5, atol=1e-6)
-    assert torch.equal(dense_adaptive_atrous(illum, var, prep.guide, p, counts.clamp(max=1), 2)[1], illum)
+    assert torch.equal(dense_adaptive_atrous(illum, var, demod.guide, p, counts.clamp(max=1), 2)[1], illum)
 
 
 def test_relax_graph_fed_no_split_equals_the_torch_step_without_specular(conformance_dir):
@@ -187,7 +203,7 @@ def test_relax_graph_fed_no_split_equals_the_torch_step_without_specular(conform
     assert "specular" not in names and "diffuse" not in names
     step = FilterStep("relax", p).eval()
     w, h = seq.meta.input_size
-    prev, valid, state = [zeros_state("relax", n, 1, w, h) for n in step.state], torch.zeros(1, 1, 1, 1), None
+    prev, state = zeros_state(step, 1, w, h), None
     for i in range(len(seq)):
         f = seq.frame(i, channels=names, finite_gbuffers=False)
         ref, state = impl.step(f, state, p)
@@ -198,8 +214,8 @@ def test_relax_graph_fed_no_split_equals_the_torch_step_without_specular(conform
         knobs = [getattr(step, f"knob_{k}") for k in step.knobs]
         with torch.no_grad():
             out = step(*[buf[n] for n in step.frames], f.jitter, f.camera.to_world, f.camera.fov_x,
-                       torch.tensor([f.index]), *knobs, *prev, valid)
-        prev, valid = list(out[1:-1]), out[-1]
+                       torch.tensor([f.index]), *knobs, *prev)
+        prev = list(out[1:])
         assert (tonemap(out[0]) - tonemap(ref)).abs().max() <= 1e-6, i
 
 
@@ -290,8 +306,8 @@ class _Branchy(nn.Module):
     def output_names(self):
         return ["y"]
 
-    def image_outputs(self):
-        return ["y"]
+    def dynamic_axes(self):
+        return {"x": {2: "h", 3: "w"}, "y": {2: "h", 3: "w"}}
 
     def forward(self, x):
         return x * 2 if bool(x.sum() > 0) else x

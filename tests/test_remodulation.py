@@ -1,4 +1,4 @@
-"""Supersampled remodulation factors (denoise/common/remodulation.py), on the conformance room (real renders).
+"""Supersampled remodulation factors (denoise/common/modulation.py), on the conformance room (real renders).
 
 - over the room's jittered frames the temporal methods get closer to the 256-spp reference with them than without;
 - an emitter that switches off is dark in the very next frame (no ghost), an unchanged view is a fixed point;
@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import torch
 
-from rtdenoise.denoise.common.remodulation import reconstruct_at_output, remodulate_upscaled, supersample_factors
+from rtdenoise.denoise.common.modulation import reconstruct_at_output, remodulate_at_output, supersample_factors
 from rtdenoise.denoise.runner import Denoiser
 from rtdenoise.metrics import psnr
 from rtdenoise.sequence import Sequence
@@ -83,12 +83,14 @@ def test_an_unchanged_view_is_a_fixed_point_and_a_switched_off_emitter_goes_dark
 
 def state_factors_now(method, f):
     """This frame's own factors, packed as the method packs them."""
-    from rtdenoise.denoise.common.inputs import factors_of, prepare
-    from rtdenoise.denoise.relax.demodulate import factors_of as relax_factors_of, split
+    from rtdenoise.denoise.common.modulation import demodulate
+    from rtdenoise.denoise.relax.demodulate import split
 
     if method == "relax":
-        return [relax_factors_of(split(f, 65504.0))]
-    return [factors_of(prepare(f, 65504.0, 1e-3, specular_in_albedo=True))]
+        s = split(f, 65504.0)
+        return [torch.cat([t for t in (s.diffuse_factor, s.specular_factor, s.emission) if t is not None], 1)]
+    d = demodulate(f, 65504.0, 1e-3, specular_in_albedo=True)
+    return [d.factor if d.emission is None else torch.cat([d.factor, d.emission], 1)]
 
 
 def test_rejected_or_off_screen_history_starts_afresh(seq):
@@ -179,7 +181,7 @@ def test_upscaled_factors_start_afresh_where_the_history_is_rejected(seq_x2):
     illum = torch.full_like(f.color, 0.5)
     prev = torch.cat([torch.rand(1, 6, 64, 64), torch.full((1, 1, 64, 64), 7.0)], 1)
     args = ([illum], [f.albedo], f.emission, f.color, hit, 1e-3)
-    out, st = remodulate_upscaled(*args, prev, f.motion, torch.zeros_like(hit), f.jitter, (64, 64), 0.1, 1.0)
+    out, st = remodulate_at_output(*args, prev, f.motion, torch.zeros_like(hit), f.jitter, (64, 64), 0.1, 1.0)
     cur = torch.cat([torch.where(hit > 0, f.albedo.clamp_min(1e-3), 0 * f.albedo),
                      torch.where(hit > 0, f.emission, f.color)], 1)
     now, weight, _ = reconstruct_at_output(cur, (64, 64), f.jitter)
@@ -187,7 +189,7 @@ def test_upscaled_factors_start_afresh_where_the_history_is_rejected(seq_x2):
     assert torch.allclose(st[:, :6][surface.expand(-1, 6, -1, -1)], now[surface.expand(-1, 6, -1, -1)], atol=1e-6)
     assert torch.allclose(st[:, 6:][surface], weight[surface])
     # a static view of a kept history: the count grows by this frame's weight
-    _, st2 = remodulate_upscaled(*args, st, torch.zeros_like(f.motion), torch.ones_like(hit), f.jitter, (64, 64),
+    _, st2 = remodulate_at_output(*args, st, torch.zeros_like(f.motion), torch.ones_like(hit), f.jitter, (64, 64),
                                  0.1, 1.0)
     assert torch.allclose(st2[:, 6:][surface], 2 * weight[surface], atol=1e-5)
 

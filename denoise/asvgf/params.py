@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from torch import Tensor
 
 from ..common.params import knob, setting
+from ..common.state import carried, diagnostic
 from ..svgf.params import SVGFParams, SVGFState
 
 
@@ -34,6 +35,9 @@ class ASVGFParams(SVGFParams):
 
 @dataclass
 class ASVGFState(SVGFState):
-    luminance: Tensor | None = None  # (B, 1, H, W) luminance of the previous noisy colour (the gradient baseline)
-    antilag: Tensor | None = None  # (B, 1, H, W) lambda used this frame (diagnostics, tests)
-    level_count: Tensor | None = None  # (B, 1, H, W) a-trous levels each pixel got this frame
+    luminance: Tensor | None = carried(("B", 1, "H", "W"), "luminance of last frame's sanitised noisy colour (the "
+                                       "gradient baseline)", default=None)
+    antilag: Tensor | None = diagnostic("(B, 1, H, W) lambda used this frame")
+    level_count: Tensor | None = diagnostic("(B, 1, H, W) a-trous levels each pixel got this frame")
+    stats: dict | None = diagnostic("the a-trous work this frame (adaptive_atrous: pixel_levels, "
+                                    "computed_pixel_levels, full_pixel_levels, sparse_levels)")

@@ -1,20 +1,21 @@
 """A-SVGF step: gradients (from ``reshade``) -> lambda -> SVGF temporal with adaptive alpha and history shrink ->
-variance -> a-trous with a per-pixel level count -> modulate."""
+variance -> a-trous with a per-pixel level count -> remodulate."""
 
 from __future__ import annotations
 
+import torch
 from torch import Tensor
 
 from rtdenoise.frame import Frame
 
 from ..common.color import luminance
-from ..common.inputs import prepare
 from ..common.precision import storer
-from ..common.reproject import PrevGeometry
+from ..common.modulation import demodulate, remodulate
+from ..common.reproject import PrevGeometry, guard_history
+from ..svgf.atrous import atrous
 from ..svgf.filter_moments import estimate_variance
 from ..svgf.reproject import temporal_accumulate
-from ..svgf.step import remodulated_output
-from .adaptive_atrous import adaptive_atrous, level_count
+from .adaptive_atrous import adaptive_atrous, dense_adaptive_atrous, level_count
 from .gradients import gradient_lambda
 from .params import ASVGFParams, ASVGFState
 
@@ -33,28 +34,41 @@ def channels(contents, present) -> list[str]:
     return [n for n in names if n in present]
 
 
-def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams) -> tuple[Tensor, ASVGFState]:
+def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_free: bool = False
+         ) -> tuple[Tensor, ASVGFState]:
     """Denoise one frame with A-SVGF (inputs as :func:`..svgf.step.step`, plus ``reshade`` when present).
 
-    Returns (colour (B, 3, H_out, W_out), new :class:`ASVGFState` with ``antilag`` and ``level_count``).
+    ``branch_free``: as SVGF's (the ONNX export); the adaptive levels then run in the dense masked form
+    (:func:`.adaptive_atrous.dense_adaptive_atrous`, equal to the compacted one) and ``stats`` is None.
+
+    Returns (colour (B, 3, H_out, W_out), new :class:`ASVGFState` with ``antilag``, ``level_count``, ``stats``).
     """
-    prep = prepare(frame, params.max_radiance, params.albedo_eps, need_position=frame.camera is not None,
+    demod = demodulate(frame, params.max_radiance, params.albedo_eps, need_position=frame.camera is not None,
                    specular_in_albedo=params.specular_in_albedo)
+    state, ok = guard_history(state, frame, branch_free)
     lam_prev = None
     if state is not None and frame.reshade is not None and state.luminance is not None:
-        lam_prev = gradient_lambda(frame.reshade, state.luminance.to(prep.cdt), state.prev, params,
+        lam_prev = gradient_lambda(frame.reshade, state.luminance.to(demod.compute_dtype), state.prev, params,
                                    params.max_radiance)
-    illum, moments, h, antilag, conf = temporal_accumulate(frame, prep, state, params, lam_prev)
-    illum, variance = estimate_variance(illum, moments, h, prep.guide, params)
-    counts = level_count(illum, variance, prep.guide.hit, params) if params.adaptive_levels else None
-    filtered, feedback, stats = adaptive_atrous(illum, variance, prep.guide, params, counts, params.feedback_level)
-    out, factor_state = remodulated_output(frame, prep, filtered, state, conf, params)
-    store = storer(prep.dtype)
+    illum, moments, h, antilag, conf = temporal_accumulate(frame, demod, state, params, lam_prev, history_ok=ok)
+    illum, variance = estimate_variance(illum, moments, h, demod.guide, params, branch_free=branch_free)
+    counts = level_count(illum, variance, demod.guide.hit, params) if params.adaptive_levels else None
+    stats = None
+    if not branch_free:
+        filtered, feedback, stats = adaptive_atrous(illum, variance, demod.guide, params, counts, params.feedback_level)
+    elif counts is not None:
+        filtered, feedback = dense_adaptive_atrous(illum, variance, demod.guide, params, counts, params.feedback_level)
+    else:
+        filtered, feedback = atrous(illum, variance, demod.guide, params, params.levels, params.feedback_level)
+    out, factor_state = remodulate(
+        [filtered], [demod.factor], demod.emission, demod.color, demod.guide.hit, params.albedo_eps, frame, params,
+        None if state is None else state.factors, conf, ok)
+    store = storer(demod.dtype)
     new_state = ASVGFState(store(feedback), store(moments), store(h),
-                           PrevGeometry.of(prep.guide, frame.jitter, frame.camera, store),
+                           PrevGeometry.of(demod.guide, frame.jitter, frame.camera, store),
                            factors=None if factor_state is None else store(factor_state),
-                           luminance=store(luminance(prep.color)),
+                           valid=None if ok is None else torch.ones_like(state.valid),
+                           luminance=store(luminance(demod.color)),
                            antilag=None if antilag is None else antilag.detach(),
-                           level_count=None if counts is None else counts)
-    new_state.stats = stats
+                           level_count=None if counts is None else counts, stats=stats)
     return store(out), new_state

@@ -1,4 +1,4 @@
-"""Colour maths shared by every method: luminance, YCoCg, radiance sanitising, (de)modulation."""
+"""Colour maths shared by every method: luminance, YCoCg, radiance sanitising, lerp."""
 
 from __future__ import annotations
 
@@ -35,16 +35,6 @@ def sanitize_radiance(x: Tensor, max_value: float) -> Tensor:
     """
     x = torch.nan_to_num(x, nan=0.0, posinf=max_value, neginf=0.0)
     return x.clamp(0.0, max_value)
-
-
-def demodulate(radiance: Tensor, factor: Tensor, eps: float) -> Tensor:
-    """Illumination = radiance / max(factor, eps) (SVGF sec. 4: filter untextured light, keep texture sharp)."""
-    return radiance / factor.clamp_min(eps)
-
-
-def remodulate(illumination: Tensor, factor: Tensor, eps: float) -> Tensor:
-    """Inverse of :func:`demodulate` with the same eps, so demodulate -> remodulate is exact (energy kept)."""
-    return illumination * factor.clamp_min(eps)
 
 
 def lerp(a: Tensor, b: Tensor, t: Tensor | float) -> Tensor:

@@ -13,6 +13,7 @@ sigmoid((tolerance - ratio) / temperature), that tuning can differentiate; tempe
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import torch
@@ -22,19 +23,38 @@ from rtdenoise.camera import pixel_centres, project
 from rtdenoise.frame import Camera
 
 from .gbuffer import Guide
+from .state import Slot, carried, history_ok, parts
+
+
+def _camera(t: dict[str, Tensor]) -> Camera:
+    return Camera(t["to_world"], t["fov_x"], torch.zeros_like(t["fov_x"]), torch.zeros_like(t["fov_x"]))
 
 
 @dataclass
 class PrevGeometry:
     """What reprojection needs of the previous frame (kept in every method's state)."""
 
-    depth: Tensor  # (B, 1, H, W), 0 on background
-    normal: Tensor  # (B, 3, H, W)
-    hit: Tensor  # (B, 1, H, W) 0/1
-    jitter: Tensor  # (B, 2) input pixels
-    camera: Camera | None = None
-    object_id: Tensor | None = None
+    depth: Tensor = carried(("B", 1, "H", "W"), "last frame's sanitised depth (0 on background): the reprojection "
+                                                "depth test")
+    normal: Tensor = carried(("B", 3, "H", "W"), "last frame's sanitised normal (0 on background)")
+    hit: Tensor = carried(("B", 1, "H", "W"), "1 where last frame's pixel hit a surface with finite G-buffers")
+    jitter: Tensor = carried(("B", 2), "last frame's jitter (input pixels)", dtype="float32")
+    camera: Camera | None = parts(
+        {"camera_to_world": ("to_world", Slot(("B", 4, 4), "last frame's camera-to-world (Mitsuba convention)",
+                                              "float64")),
+         "fov_x": ("fov_x", Slot(("B",), "last frame's horizontal field of view, degrees", "float64"))}, _camera)
+    object_id: Tensor | None = None  # not in the ONNX graphs (use_object_id is not exported)
     position: Tensor | None = None
+
+    def trusted(self, camera: Camera, ok: Tensor) -> "PrevGeometry":
+        """The branch-free form's guard: where the history is not valid (``ok`` (B, 1, 1, 1) False) the previous
+        camera is the current one, so reprojection never inverts an engine's zero-filled matrix (the temporal
+        result is discarded there anyway)."""
+        okc = ok.reshape(-1, 1, 1)
+        okf = ok.reshape(-1)
+        cam = Camera(torch.where(okc, self.camera.to_world, camera.to_world),
+                     torch.where(okf, self.camera.fov_x, camera.fov_x), camera.near, camera.far)
+        return dataclasses.replace(self, camera=cam)
 
     @staticmethod
     def of(guide: Guide, jitter: Tensor | None, camera: Camera | None, store) -> "PrevGeometry":
@@ -43,6 +63,15 @@ class PrevGeometry:
         return PrevGeometry(store(guide.depth), store(guide.normal), store(guide.hit), j.detach(), camera,
                             None if guide.object_id is None else store(guide.object_id),
                             None if guide.position is None else store(guide.position))
+
+
+def guard_history(state, frame, branch_free: bool):
+    """(state, history_ok) for a step: ``history_ok`` None on the torch path; in the branch-free form
+    ``state.valid > 0.5`` (B, 1, 1, 1) bool, and the state's previous camera trusted only there."""
+    if not branch_free:
+        return state, None
+    ok = history_ok(state)
+    return dataclasses.replace(state, prev=state.prev.trusted(frame.camera, ok)), ok
 
 
 @dataclass

@@ -14,6 +14,14 @@ def upscales(x: Tensor, output_size: tuple[int, int] | None) -> bool:
     return output_size is not None and tuple(output_size) != (x.shape[-1], x.shape[-2])
 
 
+def size_ratio(num: tuple, den: tuple, like: Tensor) -> Tensor:
+    """(num_W / den_W, num_H / den_H) as a (1, 2, 1, 1) tensor in ``like``'s dtype. Sizes are Python ints, or
+    0-dim tensors while an ONNX trace records them (then the ratio is recorded too, not frozen)."""
+    if any(isinstance(v, Tensor) for v in (*num, *den)):
+        return torch.stack([num[0] / den[0], num[1] / den[1]]).to(like).view(1, 2, 1, 1)
+    return torch.tensor([num[0] / den[0], num[1] / den[1]], dtype=like.dtype, device=like.device).view(1, 2, 1, 1)
+
+
 def to_output_size(x: Tensor, output_size: tuple[int, int] | None, jitter: Tensor | None = None) -> Tensor:
     """Bicubic resampling of (B, C, h, w) to output_size (W, H), jitter-aware; identity at equal size.
 
@@ -23,11 +31,11 @@ def to_output_size(x: Tensor, output_size: tuple[int, int] | None, jitter: Tenso
     PyTorch's) overshoots at edges, so the result is clamped at 0: radiance is never negative.
     """
     h, w = x.shape[-2:]
-    if output_size is None or tuple(output_size) == (w, h):
+    if not upscales(x, output_size):
         return x
     ow, oh = output_size
     o = pixel_centres((ow, oh), dtype=x.dtype)  # (1, 2, oh, ow), o + 0.5
-    src = o * torch.tensor([w / ow, h / oh], dtype=x.dtype).view(1, 2, 1, 1) - 0.5
+    src = o * size_ratio((w, h), (ow, oh), x) - 0.5
     if jitter is not None:
         src = src - jitter.to(x.dtype).view(-1, 2, 1, 1)
     # grid_sample (align_corners=False) maps buffer index i to ((i + 0.5) / n) * 2 - 1

@@ -15,18 +15,18 @@ from .history_fix import strided_5x5_mean
 from .weights import geometry_weight, lobe_cos, normal_weight, roughness_weight
 
 
-def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor, shortcut: bool = True, of_mean: bool = False
+def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor, branch_free: bool = False, of_mean: bool = False
                 ) -> Tensor:
     """max(0, m2 - m1^2) of the moments; young pixels (h < 4, NRD's spatial variance estimation) use the 5x5 mean
     of the moments instead (E[m2] - E[m1]^2 over the box), boosted by max(1, 4 / (h + 1)) (NRD AtrousSmem), so
     their first frames are filtered hard; never below the 5x5 variance of the signal's luminance. ``of_mean``
-    divides by the history length h (the variance of the accumulated mean). ``shortcut=False`` always computes the
+    divides by the history length h (the variance of the accumulated mean). ``branch_free`` always computes the
     5x5 estimate (same result without the host-side "any pixel young?" test: the ONNX export)."""
     m = packed[:, 6:8]
     h = packed[:, 8:9]
     var = (m[:, 1:2] - m[:, 0:1] ** 2).clamp_min(0)
     young = h < 4
-    if not (shortcut and not bool(young.any())):
+    if branch_free or bool(young.any()):
         lum = luminance(filtered)
         mu = box_mean(lum, 2, hit)
         sv = (box_mean(lum * lum, 2, hit) - mu * mu).clamp_min(0)
@@ -36,14 +36,14 @@ def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor, shortcut: bool = 
     return var / h.clamp_min(1) if of_mean else var
 
 
-def young_spatial_mean(signal: Tensor, packed: Tensor, guide: Guide, params, shortcut: bool = True) -> Tensor:
+def young_spatial_mean(signal: Tensor, packed: Tensor, guide: Guide, params, branch_free: bool = False) -> Tensor:
     """Pixels with h <= ``young_spatial_frames`` take the 5x5 mean of their neighbours with the diffuse lobe's
     normal weight and the plane-distance weight, for the specular signal too (NRD AtrousSmem's spatial variance
     branch, h < 4 there, filters the illumination it estimates the variance from; NRD's depth weight there is 1, a
     TODO in its code, so a silhouette would mix: the plane-distance weight keeps it from it). A roughness-0 pixel's
     own lobe admits no other normal, so without this its first frame is not spatially filtered at all."""
     young = packed[:, 8:9] <= int(params.young_spatial_frames) + 0.5
-    if shortcut and not bool(young.any()):
+    if not branch_free and not bool(young.any()):
         return signal
     cos_d = lobe_cos(torch.ones_like(guide.depth), params.lobe_angle_fraction, params.lobe_angle_slack_deg)
     return torch.where(young, strided_5x5_mean(signal, guide, cos_d, 1, params.depth_threshold), signal)

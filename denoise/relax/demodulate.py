@@ -10,10 +10,10 @@ from torch import Tensor
 
 from rtdenoise.frame import Frame
 
-from ..common.color import demodulate, lerp, sanitize_radiance
+from ..common.color import lerp, sanitize_radiance
 from ..common.gbuffer import Guide, make_guide
-from ..common.inputs import sanitize_albedo
-from ..common.precision import compute_dtype
+from ..common import precision
+from ..common.modulation import divide_by_factor, sanitize_albedo
 from ..common.taps import Padded
 
 DEMOD_EPS = 1e-3
@@ -31,7 +31,7 @@ class Signals:
     specular_hitdist: Tensor | None
     guide: Guide
     dtype: torch.dtype
-    cdt: torch.dtype
+    compute_dtype: torch.dtype
 
 
 def demodulation_factors(albedo: Tensor, f_env: Tensor, roughness: Tensor) -> tuple[Tensor, Tensor]:
@@ -57,15 +57,15 @@ def split(frame: Frame, max_radiance: float) -> Signals:
     colour minus emission and the whole specular path is skipped."""
     frame.require("color", "depth", "normal", "position")
     dtype = frame.color.dtype
-    cdt = compute_dtype(dtype)
-    g = make_guide(frame, cdt, need_position=True, need_roughness=True)
+    compute_dtype = precision.compute_dtype(dtype)
+    g = make_guide(frame, compute_dtype, need_position=True, need_roughness=True)
     hit = g.hit
-    color = sanitize_radiance(frame.color.to(cdt), max_radiance)
-    emission = None if frame.emission is None else sanitize_radiance(frame.emission.to(cdt), max_radiance) * hit
+    color = sanitize_radiance(frame.color.to(compute_dtype), max_radiance)
+    emission = None if frame.emission is None else sanitize_radiance(frame.emission.to(compute_dtype), max_radiance) * hit
     rough = g.roughness if g.roughness is not None else torch.ones_like(hit)
-    albedo = sanitize_albedo(frame.albedo.to(cdt)) if frame.albedo is not None else torch.ones_like(color)
+    albedo = sanitize_albedo(frame.albedo.to(compute_dtype)) if frame.albedo is not None else torch.ones_like(color)
     if frame.specular_albedo is not None:
-        f_env = sanitize_albedo(frame.specular_albedo.to(cdt))
+        f_env = sanitize_albedo(frame.specular_albedo.to(compute_dtype))
     else:
         f_env = torch.full_like(color, 0.04)  # dielectric F0 when the producer gives none
     fd, fs = demodulation_factors(albedo, f_env, rough)
@@ -74,39 +74,15 @@ def split(frame: Frame, max_radiance: float) -> Signals:
     rest = color if emission is None else (color - emission).clamp_min(0)
     spec = diff = None
     if frame.specular is not None:
-        spec = sanitize_radiance(frame.specular.to(cdt), max_radiance)
-        diff = sanitize_radiance(frame.diffuse.to(cdt), max_radiance) if frame.diffuse is not None else (
+        spec = sanitize_radiance(frame.specular.to(compute_dtype), max_radiance)
+        diff = sanitize_radiance(frame.diffuse.to(compute_dtype), max_radiance) if frame.diffuse is not None else (
             rest - spec).clamp_min(0)
     else:
         diff = rest
     def hd(t):
         return None if t is None else reconstruct_hitdist(
-            torch.nan_to_num(t.to(cdt), nan=0.0, posinf=0.0, neginf=0.0).clamp_min(0), hit)
-    return Signals(color, emission, demodulate(diff, fd, DEMOD_EPS),
-                   None if spec is None else demodulate(spec, fs, DEMOD_EPS), fd, None if spec is None else fs,
+            torch.nan_to_num(t.to(compute_dtype), nan=0.0, posinf=0.0, neginf=0.0).clamp_min(0), hit)
+    return Signals(color, emission, divide_by_factor(diff, fd, DEMOD_EPS),
+                   None if spec is None else divide_by_factor(spec, fs, DEMOD_EPS), fd, None if spec is None else fs,
                    hd(frame.diffuse_hitdist), hd(frame.specular_hitdist) if spec is not None else None,
-                   g, dtype, cdt)
-
-
-def factors_of(s: Signals) -> Tensor:
-    """The remodulation factors packed (B, 3-9, H, W): diffuse factor, [specular factor], [emission]."""
-    return torch.cat([t for t in (s.diffuse_factor, s.specular_factor, s.emission) if t is not None], 1)
-
-
-def with_factors(s: Signals, factors: Tensor) -> Signals:
-    """``s`` remodulating with ``factors`` (packed as :func:`factors_of`) instead of its own."""
-    parts = iter(factors.split(3, 1))
-    fd = next(parts)
-    fs = None if s.specular_factor is None else next(parts)
-    em = None if s.emission is None else next(parts)
-    return dataclasses.replace(s, diffuse_factor=fd, specular_factor=fs, emission=em)
-
-
-def remodulate(diffuse: Tensor, specular: Tensor | None, s: Signals) -> Tensor:
-    """diffuse * factor_d + specular * factor_s + emission on hits; the input colour on background."""
-    out = diffuse * s.diffuse_factor.clamp_min(DEMOD_EPS)
-    if specular is not None:
-        out = out + specular * s.specular_factor.clamp_min(DEMOD_EPS)
-    if s.emission is not None:
-        out = out + s.emission
-    return torch.where(s.guide.hit > 0, out, s.color)
+                   g, dtype, compute_dtype)

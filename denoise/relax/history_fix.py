@@ -14,12 +14,12 @@ from .params import pixel_radius
 from .weights import geometry_weight, lobe_cos, normal_weight
 
 
-def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, shortcut: bool = True) -> Tensor:
+def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, branch_free: bool = False) -> Tensor:
     """Replace slow and fast colour and the moments of pixels with h <= history_fix_frames by a geometry-weighted
     sparse blur.
 
     One dense pass per distinct stride (h = 1..N gives N strides), each selected where it applies: the work is
-    done only for the strides that occur (a converged frame skips the pass entirely). ``shortcut=False`` computes
+    done only for the strides that occur (a converged frame skips the pass entirely). ``branch_free`` computes
     the same blur with each pixel's own stride in one gathered pass (:func:`_per_pixel_stride`): no host-side
     tests and no Python stride values, which depend on the image height (the ONNX export, any size per file).
     """
@@ -32,20 +32,20 @@ def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, 
     stride_of_pixel = torch.round(base / (1 + hs))
     # a stride that rounds to 0 px (NRD's 14 px at 1080p, scaled to a small frame, for h >= 2 at 96 px) is no fix
     young = (h <= n + 0.5) & (stride_of_pixel >= 1)
-    if shortcut and not bool(young.any()):
+    if not branch_free and not bool(young.any()):
         return packed
     g = guide
     r = roughness if roughness is not None else torch.ones_like(g.depth)
     cos_l = lobe_cos(r, params.lobe_angle_fraction, params.lobe_angle_slack_deg)
     col = packed[:, 0:8]  # slow and fast colour and the luminance moments (NRD blurs the 2nd moment with them)
     out = col
-    if not shortcut:
+    if branch_free:
         out = _per_pixel_stride(col, g, cos_l, stride_of_pixel, params.depth_threshold)
         return torch.cat([torch.where(young, out, col), packed[:, 8:]], 1)
     strides = sorted({int(round(base / (1 + k))) for k in range(1, n + 1)} - {0})
     for st in strides:
         sel = young & (stride_of_pixel == st)
-        if shortcut and not bool(sel.any()):
+        if not bool(sel.any()):
             continue
         out = torch.where(sel, strided_5x5_mean(col, g, cos_l, st, params.depth_threshold), out)
     return torch.cat([out, packed[:, 8:]], 1)

@@ -8,6 +8,7 @@ from torch import Tensor
 
 from ..common.params import ParamsBase, knob, setting
 from ..common.reproject import PrevGeometry
+from ..common.state import carried, nested, validity
 
 
 @dataclass
@@ -27,7 +28,7 @@ class RelaxParams(ParamsBase):
                                      "NRD historyClampingColorBoxSigmaScale 2")
     factor_alpha: Tensor = knob(0.1, 0.01, 1.0, "minimum blend weight of this frame's demodulation factors and "
                                 "emission into their supersampled history", "this project: Falcor TAA alpha 0.1 "
-                                "(denoise/common/remodulation.py)")
+                                "(denoise/common/modulation.py)")
     factor_box_sigma: Tensor = knob(1.0, 0.0, 15.0, "that history is clamped to mean +- this x std of the current 3x3 "
                                     "YCoCg factors", "this project: Falcor TAA colour box 1.0")
     min_hit_distance_weight: float = setting(0.1, "floor of the hit-distance factor of the pre-pass radius (sets "
@@ -66,7 +67,7 @@ class RelaxParams(ParamsBase):
     factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size "
                                       "(TAAU-style: this frame's 3x3 samples by distance) and remodulate there; "
                                       "false: at input size, then the bicubic upsample of the colour",
-                                      "this project (denoise/common/remodulation.py)")
+                                      "this project (denoise/common/modulation.py)")
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
     radius_reference_height: int = setting(1080, "NRD's pixel radii (pre-pass radii, history-fix stride) are meant for "
@@ -84,14 +85,20 @@ class RelaxParams(ParamsBase):
 class RelaxState:
     """Per signal: (slow history 3, fast history 3, moments 2, history length 1) packed (B, 9, H, W)."""
 
-    diffuse: Tensor
-    specular: Tensor | None  # None when the scene has no specular signal
-    prev: PrevGeometry
-    # (B, 4-10, H, W) supersampled remodulation factors: diffuse factor, specular factor (when the scene has
-    # specular), emission (when it has emission), their frame count; None when supersample_factors is off.
-    # Upscaling with factors_at_output: (B, 7 or 10, H_out, W_out), diffuse [specular] factor (0 on background),
-    # emission (the colour seen on background), the summed sample weight
-    factors: Tensor | None = None
+    diffuse: Tensor = carried(("B", 9, "H", "W"), "diffuse history, packed (relax/pack.py): slow colour 0:3 and "
+                              "fast colour 3:6 (demodulated by NRD's diffuse factor, linear), luminance moments "
+                              "(L, L^2) 6:8, history length 8:9; the clamped temporal result (after history fix "
+                              "and clamp, before anti-firefly and the a-trous)")
+    specular: Tensor | None = carried(("B", 9, "H", "W"), "the same for the specular signal (None when the scene "
+                                      "has none)")
+    prev: PrevGeometry = nested(PrevGeometry)
+    factors: Tensor | None = carried(
+        ("B", 10, "H", "W"), "supersampled remodulation factors (denoise/common/modulation.py): NRD diffuse factor "
+        "0:3, specular factor 3:6, emission 6:9 (each when the scene has it), frame count 9:10. At output size "
+        "(factors_at_output, upscaling): the factors 0:6 (0 on background), emission 6:9 (the colour seen on "
+        "background), summed sample weight 9:10", only_if="supersample_factors", at_output="factors_at_output",
+        default=None)
+    valid: Tensor | None = validity()
 
 
 def pixel_radius(value: float, params, height: int) -> float:

@@ -3,23 +3,23 @@ clamping, anti-firefly, a-trous, remodulation; per signal (diffuse, and specular
 
 from __future__ import annotations
 
+import torch
 from torch import Tensor
 
 from rtdenoise.frame import Frame
 
-from ..common.inputs import output_size
 from ..common.precision import storer
-from ..common.remodulation import accumulates_at_output, remodulate_upscaled, supersample_factors
-from ..common.reproject import PrevGeometry
-from ..common.upsample import to_output_size
+from ..common.modulation import remodulate
+from ..common.reproject import PrevGeometry, guard_history
+from ..common.state import select_history
 from .anti_firefly import anti_firefly
 from .atrous import relax_atrous, variance_of, young_spatial_mean
-from .demodulate import DEMOD_EPS, Signals, factors_of, remodulate, split, with_factors
+from .demodulate import DEMOD_EPS, Signals, split
 from .history_clamp import history_clamp
 from .history_fix import history_fix
 from .params import RelaxParams, RelaxState, pixel_radius
 from .prepass import prepass
-from .temporal import temporal
+from .temporal import fresh, temporal
 
 BASE = ("color", "albedo", "specular_albedo", "normal", "depth", "position", "motion", "roughness", "diffuse",
         "diffuse_hitdist")
@@ -38,7 +38,8 @@ def channels(contents, present) -> list[str]:
     return [n for n in names if n in present]
 
 
-def step(frame: Frame, state: RelaxState | None, params: RelaxParams) -> tuple[Tensor, RelaxState]:
+def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_free: bool = False
+         ) -> tuple[Tensor, RelaxState]:
     """Denoise one frame with ReLAX.
 
     Args:
@@ -46,14 +47,21 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams) -> tuple[T
             their hit distances, ``albedo``, ``specular_albedo``, ``roughness``, ``emission``, ``motion``,
             ``camera`` (virtual motion, frustum size), ``jitter`` when present. (B, C, H, W), any float dtype.
         state: previous :class:`RelaxState` or None (first frame: no temporal work).
+        branch_free: the form tracing can take (the ONNX export): ``state`` always given, its ``valid`` says
+            whether it holds the previous frame; no pass is skipped on a host-side test, and the first frame's
+            histories are selected with ``where`` where it does not. Same result as the torch path.
 
     Returns:
         (colour (B, 3, H_out, W_out) in the frame's dtype, new state).
     """
     s = split(frame, params.max_radiance)
     diff, spec = prepass_signals(frame, s, params)
+    state, ok = guard_history(state, frame, branch_free)
     d_pack, s_pack = temporal(frame, s, diff, spec, state, params)
-    return finish(frame, s, d_pack, s_pack, params, prev_factors=None if state is None else state.factors)
+    if ok is not None:
+        d_pack = select_history(ok, d_pack, fresh(diff))
+        s_pack = None if s_pack is None else select_history(ok, s_pack, fresh(spec))
+    return finish(frame, s, d_pack, s_pack, params, None if state is None else state.factors, ok)
 
 
 def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tensor, Tensor | None]:
@@ -72,51 +80,44 @@ def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tens
 
 
 def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, params: RelaxParams,
-           shortcut: bool = True, prev_factors: Tensor | None = None) -> tuple[Tensor, RelaxState]:
+           prev_factors: Tensor | None = None, history_ok: Tensor | None = None) -> tuple[Tensor, RelaxState]:
     """Everything after the temporal pass: history fix, clamp, anti-firefly, a-trous, remodulation, new state.
 
     ``prev_factors``: the previous state's supersampled factors (None: start them afresh). They follow the diffuse
     history's reprojection (the factors are surface quantities, carried by surface motion).
 
-    ``shortcut=False`` skips none of the passes on host-side "no young pixel" tests (same result, branch-free:
-    the ONNX export, :mod:`rtdenoise.export.onnx_filters`)."""
+    ``history_ok`` (B, 1, 1, 1) bool: the branch-free form (:func:`step`): none of the passes is skipped on a
+    host-side "no young pixel" test (same result)."""
     g = s.guide
+    branch_free = history_ok is not None
     outs = []
     for pack, specular, phi in ((d_pack, False, params.phi_luminance_diffuse),
                                 (s_pack, True, params.phi_luminance_specular)):
         if pack is None:
             outs.append(None)
             continue
-        pack = history_fix(pack, g, g.roughness if specular else None, params, shortcut)
+        pack = history_fix(pack, g, g.roughness if specular else None, params, branch_free)
         pack = history_clamp(pack, g.hit, params.clamp_sigma_scale)
         sig = pack[:, 0:3]
         if params.anti_firefly:
             sig = anti_firefly(sig, g.hit)
-        var = variance_of(pack, sig, g.hit, shortcut, params.variance_of_mean)
+        var = variance_of(pack, sig, g.hit, branch_free, params.variance_of_mean)
         if params.young_spatial_frames > 0:
-            sig = young_spatial_mean(sig, pack, g, params, shortcut)
+            sig = young_spatial_mean(sig, pack, g, params, branch_free)
         outs.append((pack, relax_atrous(sig, var, g, g.roughness, phi, params, specular)))
     (d_pack, d_out), spec_res = outs[0], outs[1]
     s_out = None if spec_res is None else spec_res[1]
-    factors = factor_state = None
-    size = output_size(frame)
     # the reprojection confidence from the diffuse history length: h = conf (h_prev + 1) + (1 - conf), h_prev >= 1
-    valid = (d_pack[:, 8:9] - 1).clamp(0, 1)
-    if accumulates_at_output(params, s.color, size):
-        out, factor_state = remodulate_upscaled(
-            [d_out] + ([] if s_out is None else [s_out]),
-            [s.diffuse_factor] + ([] if s_out is None else [s.specular_factor]), s.emission, s.color, g.hit,
-            DEMOD_EPS, prev_factors, frame.motion, valid, frame.jitter, size, params.factor_alpha,
-            params.factor_box_sigma)
-    else:
-        if params.supersample_factors:
-            factors, factor_state = supersample_factors(factors_of(s), prev_factors, frame.motion, valid, g.hit,
-                                                        params.factor_alpha, params.factor_box_sigma)
-        out = remodulate(d_out, s_out, s if factors is None else with_factors(s, factors))
-        out = to_output_size(out, size, frame.jitter)
+    confidence = (d_pack[:, 8:9] - 1).clamp(0, 1)
+    filtered, factors = [d_out], [s.diffuse_factor]
+    if s_out is not None:
+        filtered, factors = filtered + [s_out], factors + [s.specular_factor]
+    out, factor_state = remodulate(filtered, factors, s.emission, s.color, g.hit, DEMOD_EPS, frame, params,
+                                   prev_factors, confidence, history_ok)
     store = storer(s.dtype)
     # the history fed back is the clamped temporal result, not the a-trous output (NRD)
     new_state = RelaxState(store(d_pack), None if spec_res is None else store(spec_res[0]),
                            PrevGeometry.of(g, frame.jitter, frame.camera, store),
-                           None if factor_state is None else store(factor_state))
+                           None if factor_state is None else store(factor_state),
+                           None if history_ok is None else torch.ones_like(history_ok, dtype=s.dtype))
     return store(out), new_state

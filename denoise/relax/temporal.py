@@ -11,7 +11,6 @@ world positions, which needs 3D object motion and would reject every moving obje
 
 from __future__ import annotations
 
-
 import torch
 from torch import Tensor
 
@@ -80,12 +79,12 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
     """Accumulate both signals; returns their packed histories (B, 9, H, W) (specular None when absent)."""
     if state is None:  # single frame / first frame: no temporal work
         return fresh(diffuse), None if specular is None else fresh(specular)
-    cdt = s.cdt
+    dtype = s.compute_dtype
     cfg = ReprojectConfig(params.depth_tolerance, params.normal_tolerance, params.temperature, False,
                           params.fallback_3x3)
     motion = frame.motion if frame.motion is not None else torch.zeros_like(s.color[:, :2])
-    coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(cdt)
-    packs = [state.diffuse.to(cdt)] + ([state.specular.to(cdt)] if specular is not None and
+    coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(dtype)
+    packs = [state.diffuse.to(dtype)] + ([state.specular.to(dtype)] if specular is not None and
                                        state.specular is not None else [])
     hist, conf = reproject(coords, s.guide, state.prev, torch.cat(packs, 1), cfg)
     d = accumulate(diffuse, hist[:, :9], conf, params.max_accumulated_frames_diffuse, params.fast_history_frames)
@@ -97,8 +96,8 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
     if params.virtual_motion and frame.camera is not None and state.prev.camera is not None:
         vcoords = virtual_coords(s, frame, state.prev, s.specular_hitdist if s.specular_hitdist is not None
                                  else torch.zeros_like(s.guide.depth), coords)
-        vh, vc = reproject(vcoords, s.guide, state.prev, state.specular.to(cdt), cfg)
-        cam = frame.camera.to_world[:, :3, 3].to(cdt).view(-1, 3, 1, 1)
+        vh, vc = reproject(vcoords, s.guide, state.prev, state.specular.to(dtype), cfg)
+        cam = frame.camera.to_world[:, :3, 3].to(dtype).view(-1, 3, 1, 1)
         v = cam - s.guide.position
         v = v / v.norm(dim=1, keepdim=True).clamp_min(1e-8)
         nov = (v * s.guide.normal).sum(1, keepdim=True)

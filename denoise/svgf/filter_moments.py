@@ -50,15 +50,15 @@ def mean_variance_factor(h: Tensor, params) -> Tensor:
     return torch.maximum(1 / h.clamp_min(1), a / (2 - a))
 
 
-def estimate_variance(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, params, shortcut: bool = True
+def estimate_variance(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, params, branch_free: bool = False
                       ) -> tuple[Tensor, Tensor]:
     """(illumination, variance): temporal variance where h >= variance_history, the spatial estimate below; with
     ``variance_of_mean`` scaled to the variance of the integrated colour (:func:`mean_variance_factor`).
 
-    ``shortcut`` skips the 7x7 pass when no pixel is young (a host-side test; the ONNX export passes False and
-    keeps the result branch-free)."""
+    The 7x7 pass is skipped when no pixel is young (a host-side test), except with ``branch_free`` (the ONNX
+    export), which always runs it and keeps the same result with ``where``."""
     var = temporal_variance(moments)
-    if params.variance_history > 0 and not (shortcut and not bool((h < params.variance_history).any())):
+    if params.variance_history > 0 and (branch_free or bool((h < params.variance_history).any())):
         young = h < params.variance_history
         s_illum, s_var = spatial_estimate(illum, moments, h, guide, params)
         if params.spatial_filters_color:  # Falcor replaces the colour too; the paper estimates only the variance

@@ -8,6 +8,7 @@ from torch import Tensor
 
 from ..common.params import ParamsBase, knob, setting
 from ..common.reproject import PrevGeometry
+from ..common.state import carried, nested, validity
 
 
 @dataclass
@@ -29,7 +30,7 @@ class SVGFParams(ParamsBase):
                                     "Falcor 16")
     factor_alpha: Tensor = knob(0.1, 0.01, 1.0, "minimum blend weight of this frame's albedo/emission into their "
                                 "supersampled history (lower: smoother edges, more lag)",
-                                "this project: Falcor TAA alpha 0.1 (denoise/common/remodulation.py)")
+                                "this project: Falcor TAA alpha 0.1 (denoise/common/modulation.py)")
     factor_box_sigma: Tensor = knob(1.0, 0.0, 15.0, "that history is clamped to mean +- this x std of the current 3x3 "
                                     "YCoCg factors (lower: less ghosting, more aliasing)",
                                     "this project: Falcor TAA colour box 1.0")
@@ -48,11 +49,11 @@ class SVGFParams(ParamsBase):
     supersample_factors: bool = setting(True, "remodulate with the albedo/emission accumulated over frames (their "
                                         "pixel-area average under jitter) instead of this frame's sample",
                                         "this project (paper/Falcor: this frame's, set false; "
-                                        "denoise/common/remodulation.py)")
+                                        "denoise/common/modulation.py)")
     factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size "
                                       "(TAAU-style: this frame's 3x3 samples by distance) and remodulate there; "
                                       "false: at input size, then the bicubic upsample of the colour",
-                                      "this project (denoise/common/remodulation.py)")
+                                      "this project (denoise/common/modulation.py)")
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))
@@ -74,12 +75,16 @@ class SVGFParams(ParamsBase):
 class SVGFState:
     """What SVGF carries from frame to frame (at input size, the upscaled factors at output size; storage dtype)."""
 
-    illumination: Tensor  # (B, 3, H, W) demodulated colour history (the feedback a-trous level)
-    moments: Tensor  # (B, 2, H, W) temporally integrated (L, L^2) of the new samples' luminance
-    history: Tensor  # (B, 1, H, W) history length h
-    prev: PrevGeometry
-    # (B, 7 or 4, H, W) supersampled remodulation factors: albedo factor 0:3, emission 3:6 when the scene has it,
-    # then their frame count (denoise/common/remodulation.py); None when supersample_factors is off. Upscaling
-    # with factors_at_output: (B, 7, H_out, W_out), albedo factor (0 on background), emission (the colour seen on
-    # background), the summed sample weight
-    factors: Tensor | None = None
+    illumination: Tensor = carried(("B", 3, "H", "W"), "demodulated colour history: the feedback a-trous level's "
+                                   "output (linear, / albedo; feedback_level -1: the temporal result)")
+    moments: Tensor = carried(("B", 2, "H", "W"), "temporally integrated (L, L^2) of the new samples' luminance")
+    history: Tensor = carried(("B", 1, "H", "W"), "history length h in frames (1 after a reset, capped at "
+                              "max_history)")
+    prev: PrevGeometry = nested(PrevGeometry)
+    factors: Tensor | None = carried(
+        ("B", 7, "H", "W"), "supersampled remodulation factors (denoise/common/modulation.py): albedo factor 0:3, "
+        "emission 3:6 (when the scene has it; 4 channels without), frame count 6:7. Accumulated at output size "
+        "(factors_at_output, upscaling): albedo factor 0:3 (0 on background), emission 3:6 (the colour seen on "
+        "background), summed sample weight 6:7", only_if="supersample_factors", at_output="factors_at_output",
+        default=None)
+    valid: Tensor | None = validity()

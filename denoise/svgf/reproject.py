@@ -8,8 +8,9 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 
 from ..common.color import lerp, luminance
-from ..common.inputs import Prepared
+from ..common.modulation import Demodulated
 from ..common.reproject import ReprojectConfig, previous_coords, reproject
+from ..common.state import select_history
 
 
 def reproject_config(params) -> ReprojectConfig:
@@ -23,21 +24,21 @@ def sample_moments(illumination: Tensor) -> Tensor:
     return torch.cat([lum, lum * lum], 1)
 
 
-def reproject_history(frame: Frame, prep: Prepared, state, params, extra: Tensor | None = None
+def reproject_history(frame: Frame, demod: Demodulated, state, params, extra: Tensor | None = None
                       ) -> tuple[Tensor, Tensor]:
     """The previous (illumination 3, moments 2, history length 1[, extra]) read at this frame's pixels, and their
     confidence. ``extra`` are more previous-frame channels to carry along (A-SVGF's lambda)."""
-    cdt = prep.cdt
-    parts = [state.illumination.to(cdt), state.moments.to(cdt), state.history.to(cdt)]
-    packed = torch.cat(parts + ([extra.to(cdt)] if extra is not None else []), 1)
-    coords = previous_coords(frame.motion if frame.motion is not None else torch.zeros_like(prep.color[:, :2]),
+    dtype = demod.compute_dtype
+    parts = [state.illumination.to(dtype), state.moments.to(dtype), state.history.to(dtype)]
+    packed = torch.cat(parts + ([extra.to(dtype)] if extra is not None else []), 1)
+    coords = previous_coords(frame.motion if frame.motion is not None else torch.zeros_like(demod.color[:, :2]),
                              frame.jitter, state.prev.jitter)
-    hist, conf = reproject(coords.to(cdt), prep.guide, state.prev, packed, reproject_config(params))
+    hist, conf = reproject(coords.to(dtype), demod.guide, state.prev, packed, reproject_config(params))
     return hist, conf
 
 
-def temporal_accumulate(frame: Frame, prep: Prepared, state, params, antilag_prev: Tensor | None = None
-                        ) -> tuple[Tensor, Tensor, Tensor, Tensor | None, Tensor]:
+def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag_prev: Tensor | None = None,
+                        history_ok: Tensor | None = None) -> tuple[Tensor, Tensor, Tensor, Tensor | None, Tensor]:
     """Exponential moving average of illumination and moments with SVGF's history-length schedule.
 
     h = min(max_history, h_prev + 1), 1 after a reset; alpha = max(alpha_min, 1 / h) for colour (alpha_min 0.05)
@@ -47,13 +48,13 @@ def temporal_accumulate(frame: Frame, prep: Prepared, state, params, antilag_pre
 
     Returns: (integrated illumination (B, 3, H, W), moments (B, 2, H, W), history length (B, 1, H, W),
     lambda at this frame's pixels (B, 1, H, W) or None, reprojection confidence (B, 1, H, W): 0 on the first
-    frame).
+    frame). ``history_ok`` (B, 1, 1, 1) bool, the branch-free form: the first frame's values where it is False.
     """
-    cur_m = sample_moments(prep.illumination)
-    one = torch.ones_like(prep.illumination[:, :1])
+    cur_m = sample_moments(demod.illumination)
+    one = torch.ones_like(demod.illumination[:, :1])
     if state is None:  # first frame: no temporal work at all
-        return prep.illumination, cur_m, one, None, torch.zeros_like(one)
-    hist, conf = reproject_history(frame, prep, state, params, antilag_prev)
+        return demod.illumination, cur_m, one, None, torch.zeros_like(one)
+    hist, conf = reproject_history(frame, demod, state, params, antilag_prev)
     h_prev = hist[:, 5:6].clamp_min(0)
     antilag = None
     if antilag_prev is not None:
@@ -66,6 +67,10 @@ def temporal_accumulate(frame: Frame, prep: Prepared, state, params, antilag_pre
         a_c = lerp(a_c, one, antilag)
         a_m = lerp(a_m, one, antilag)
     # where conf = 0, h = 1 and alpha = 1: the history (zeroed by reproject) is not mixed in at all
-    illum = lerp(hist[:, 0:3], prep.illumination, a_c)
+    illum = lerp(hist[:, 0:3], demod.illumination, a_c)
     moments = lerp(hist[:, 3:5], cur_m, a_m)
+    if history_ok is not None:
+        ok = history_ok
+        illum, moments = select_history(ok, illum, demod.illumination), select_history(ok, moments, cur_m)
+        h, conf = select_history(ok, h, one), select_history(ok, conf, torch.zeros_like(conf))
     return illum, moments, h, antilag, conf

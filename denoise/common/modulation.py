@@ -1,4 +1,12 @@
-"""Supersampled remodulation factors: the albedo (and emission) a filter multiplies back in, averaged over frames.
+"""Demodulation and remodulation, one entry each way for every method: :func:`demodulate` reads a frame into the
+illumination a filter smooths, :func:`remodulate` puts the albedo and emission back, at the output size.
+
+Demodulation (SVGF sec. 4; Falcor SVGFPass): illumination = (colour - emission) / max(factor, eps), the factor the
+surface's albedo (plus its specular albedo with ``specular_in_albedo``), 1 on background, whose colour is kept as
+seen. ReLAX demodulates by NRD's diffuse and specular factors instead (relax/demodulate.py) and comes back through
+the same :func:`remodulate` with its two signals.
+
+Remodulation with supersampled factors: the albedo (and emission) a filter multiplies back in, averaged over frames.
 
 Why: the 1-spp inputs are jittered, and the references are pixel-area averages. A pixel on an albedo edge (a
 checker, a texture, a silhouette) or on an emitter's rim sees one side or the other from frame to frame. The
@@ -25,7 +33,7 @@ or DLSS pass that follows (rtdenoise.denoise.taa); ``supersample_factors: false`
 
 Upscaling (output larger than input): accumulated at input size, the factors converge to the *input* pixel's
 footprint, and the bicubic upsample of the remodulated colour cannot bring back the detail of the output grid.
-There :func:`remodulate_upscaled` accumulates them at output size, TAAU-style: each output pixel takes this
+There :func:`remodulate_at_output` accumulates them at output size, TAAU-style: each output pixel takes this
 frame's 3x3 input samples around its centre, weighted by exp(-2.29 d^2) (d: the distance in output pixels, UE4
 TAAU's fit of a Blackman-Harris window), and blends them in with that weight, so over the jitter sequence every
 output pixel gathers its own footprint; the denoised illumination (smooth: no texture) is upsampled and
@@ -35,14 +43,71 @@ silhouettes are supersampled as well.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import torch
 from torch import Tensor
 
+from rtdenoise.frame import Frame
 from rtdenoise.resample import finite_motion, output_grid, warp_previous_output
 
-from .color import rgb_to_ycocg, ycocg_to_rgb
+from .color import rgb_to_ycocg, sanitize_radiance, ycocg_to_rgb
+from .gbuffer import Guide, make_guide
+from .inputs import output_size
+from . import precision
+from .state import select_history
 from .taps import box_bounds, box_clamp, box_mean
-from .upsample import to_output_size, upscales
+from .upsample import size_ratio, to_output_size, upscales
+
+
+@dataclass
+class Demodulated:
+    """A frame read for filtering (what :func:`demodulate` returns), in the compute dtype."""
+
+    color: Tensor  # sanitised radiance (B, 3, H, W): kept as seen on the background
+    emission: Tensor | None  # None when the scene has no emission (nothing to subtract or add back)
+    factor: Tensor  # demodulation factor (B, 3, H, W): albedo on hits, 1 on background
+    illumination: Tensor  # (color - emission) / max(factor, eps): what the filter smooths
+    guide: Guide
+    dtype: torch.dtype  # the frame's storage dtype
+    compute_dtype: torch.dtype
+
+
+def sanitize_albedo(albedo: Tensor) -> Tensor:
+    return torch.nan_to_num(albedo, nan=0.0, posinf=1.0, neginf=0.0).clamp(0.0, 1.0)
+
+
+def divide_by_factor(radiance: Tensor, factor: Tensor, eps: float) -> Tensor:
+    """radiance / max(factor, eps): the inverse of the remodulation's product with the same eps (energy kept)."""
+    return radiance / factor.clamp_min(eps)
+
+
+def demodulate(frame: Frame, max_radiance: float, albedo_eps: float, need_position: bool = False,
+               specular_in_albedo: bool = False) -> Demodulated:
+    """The one entry in: illumination = (color - emission) / max(albedo, albedo_eps) (SVGF sec. 4).
+
+    With ``specular_in_albedo`` (and ``specular_albedo`` loaded) the factor is albedo + specular_albedo, the
+    surface's total directional albedo: a metal has diffuse albedo 0, and the 1e-3 floor would amplify its
+    radiance 1000x (moments ~1e6: they overflow a 16-bit history and swamp the luminance weights).
+    Emission is only read when the frame carries it (the runner loads it only when ``contents.emission``).
+    """
+    frame.require("color")
+    dtype = frame.color.dtype
+    compute_dtype = precision.compute_dtype(dtype)
+    color = sanitize_radiance(frame.color.to(compute_dtype), max_radiance)
+    guide = make_guide(frame, compute_dtype, need_position=need_position)
+    emission = None
+    if frame.emission is not None:
+        emission = sanitize_radiance(frame.emission.to(compute_dtype), max_radiance) * guide.hit
+    if frame.albedo is not None:
+        albedo = sanitize_albedo(frame.albedo.to(compute_dtype))
+        if specular_in_albedo and frame.specular_albedo is not None:
+            albedo = (albedo + sanitize_albedo(frame.specular_albedo.to(compute_dtype))).clamp_max(1.0)
+        factor = torch.where(guide.hit > 0, albedo, torch.ones_like(color))
+    else:
+        factor = torch.ones_like(color)
+    signal = color if emission is None else (color - emission).clamp_min(0)
+    return Demodulated(color, emission, factor, divide_by_factor(signal, factor, albedo_eps), guide, dtype, compute_dtype)
 
 
 def _ycocg(x: Tensor) -> Tensor:
@@ -137,10 +202,10 @@ def accumulates_at_output(params, like: Tensor, out_size: tuple[int, int] | None
     return bool(params.supersample_factors and params.factors_at_output) and upscales(like, out_size)
 
 
-def remodulate_upscaled(illuminations: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor,
+def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor,
                         hit: Tensor, eps: float, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
-                        jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma
-                        ) -> tuple[Tensor, Tensor]:
+                        jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma,
+                        history_ok: Tensor | None = None) -> tuple[Tensor, Tensor]:
     """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
     docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
 
@@ -149,6 +214,8 @@ def remodulate_upscaled(illuminations: list[Tensor], factors: list[Tensor], emis
     background), ``hit`` (B, 1, H, W), ``valid`` the filter's reprojection confidence; ``previous`` the last
     state at output size (None, or another shape: start afresh). On surfaces the current factors are
     max(factor, eps) and the emission, on the background 0 and the colour seen, so a static view is exact.
+    ``history_ok`` (B, 1, 1, 1) bool, the branch-free form: ``previous`` always has the state's shape and is
+    used where ``history_ok``; elsewhere the result is the fresh start's.
     """
     zero = torch.zeros_like(color)
     cur = torch.cat([torch.where(hit > 0, f.clamp_min(eps), zero) for f in factors]
@@ -156,11 +223,11 @@ def remodulate_upscaled(illuminations: list[Tensor], factors: list[Tensor], emis
     b, c, h, w = cur.shape
     wo, ho = out_size
     now, weight, index = reconstruct_at_output(cur, out_size, jitter)
-    if previous is None or tuple(previous.shape[1:]) != (c + 1, ho, wo):
+    if previous is None or (history_ok is None and tuple(previous.shape[1:]) != (c + 1, ho, wo)):
         acc, n = now, weight
     else:
         m = torch.zeros_like(cur[:, :2]) if motion is None else finite_motion(motion.to(cur.dtype))
-        scale = torch.tensor([wo / w, ho / h], dtype=cur.dtype, device=cur.device).view(1, 2, 1, 1)
+        scale = size_ratio((wo, ho), (w, h), cur)
         warped, on = warp_previous_output(previous.to(cur.dtype), _gather(m, index, out_size), scale, mode="bilinear")
         # surfaces follow the filter's reprojection; the background (camera motion only) always may
         keep = on * torch.where(_gather(hit, index, out_size) > 0, _gather(valid.to(cur.dtype), index, out_size),
@@ -171,6 +238,8 @@ def remodulate_upscaled(illuminations: list[Tensor], factors: list[Tensor], emis
                                   _gather(hi, index, out_size)))
         a = torch.maximum(weight / n.clamp_min(1e-6), alpha * weight)
         acc = prev + a * (now - prev)
+        if history_ok is not None:
+            acc, n = select_history(history_ok, acc, now), select_history(history_ok, n, weight)
     k = len(illuminations)
     out = acc[:, 3 * k: 3 * k + 3]
     for j, illum in enumerate(illuminations):
@@ -178,3 +247,43 @@ def remodulate_upscaled(illuminations: list[Tensor], factors: list[Tensor], emis
         filled = torch.where(hit > 0, illum, box_mean(illum, 1, hit))
         out = out + to_output_size(filled, out_size, jitter) * acc[:, 3 * j: 3 * j + 3]
     return out.clamp_min(0), torch.cat([acc, n], 1)
+
+
+def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor, hit: Tensor,
+               eps: float, frame: Frame, params, previous: Tensor | None, confidence: Tensor,
+               history_ok: Tensor | None = None) -> tuple[Tensor, Tensor | None]:
+    """The one way back from the filtered illumination to radiance at the output size, for every method.
+
+    ``filtered``: the K denoised illuminations (B, 3, H, W) (SVGF: one; ReLAX: diffuse, specular) and
+    ``factors`` their demodulation factors; ``emission`` (None: none) is added back, ``color`` (the sanitised
+    input) kept on the background (``hit`` 0). ``previous``: the factors' last state (None: none), ``confidence``
+    (B, 1, H, W) the filter's reprojection confidence; ``frame`` gives motion, jitter and the output size.
+    With ``supersample_factors`` the factors are accumulated over frames: at output size when upscaling with
+    ``factors_at_output`` (:func:`remodulate_at_output`), else at input size (:func:`supersample_factors`) and
+    the remodulated colour goes through the jitter-aware bicubic. ``history_ok`` (B, 1, 1, 1) bool: the
+    branch-free form (``previous`` always given; where not ok, the result equals the first frame's).
+
+    Returns (radiance (B, 3, H_out, W_out), the factors' new state or None without ``supersample_factors``).
+    """
+    size = output_size(frame)
+    supersample = bool(getattr(params, "supersample_factors", False))
+    if supersample and params.factors_at_output and upscales(color, size):
+        return remodulate_at_output(filtered, factors, emission, color, hit, eps, previous, frame.motion, confidence,
+                                   frame.jitter, size, params.factor_alpha, params.factor_box_sigma, history_ok)
+    state = None
+    if supersample:
+        current = torch.cat(list(factors) + ([] if emission is None else [emission]), 1)
+        if history_ok is not None:  # no history: this frame's factors with a count of 1, as previous=None gives
+            previous = select_history(history_ok, previous.to(current.dtype), fresh_state(current))
+            confidence = select_history(history_ok, confidence, torch.zeros_like(confidence))
+        accumulated, state = supersample_factors(current, previous, frame.motion, confidence, hit, params.factor_alpha,
+                                                 params.factor_box_sigma)
+        split = accumulated.split(3, 1)
+        factors, emission = split[:len(factors)], (None if emission is None else split[len(factors)])
+    out = filtered[0] * factors[0].clamp_min(eps)
+    for illumination, factor in zip(filtered[1:], factors[1:]):
+        out = out + illumination * factor.clamp_min(eps)
+    if emission is not None:
+        out = out + emission
+    out = torch.where(hit > 0, out, color)
+    return to_output_size(out, size, frame.jitter), state
