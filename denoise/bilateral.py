@@ -26,6 +26,7 @@ from torch import Tensor
 
 from rtdenoise.frame import Frame
 
+from .common.checks import check_frame
 from .common.inputs import samples_per_pixel
 from .common.modulation import demodulate, remodulate
 from .common.params import ParamsBase, knob, setting
@@ -65,6 +66,7 @@ def channels(contents, present) -> list[str]:
 
 def step(frame: Frame, state: State | None, params: Params) -> tuple[Tensor, State]:
     """Denoise ``frame`` (needs color, depth, normal; albedo/emission when present) -> ((B, 3, H_out, W_out), State)."""
+    check_frame(frame, "bilateral.step", "depth", "normal")
     demod = demodulate(frame, params.max_radiance, params.albedo_eps, specular_in_albedo=params.specular_in_albedo)
     g = demod.guide
     # log depth: |log z_p - log z_q| ~ the relative depth difference, scale-free along the view axis

@@ -1,4 +1,4 @@
-"""Differentiability of every classical denoiser (issue 4 / issue 7 tuning): float64 gradcheck on tiny real
+"""Differentiability of every classical denoiser (what tuning differentiates through): float64 gradcheck on tiny real
 crops, finite gradients at the extreme inputs, gradients reaching every knob, and BPTT through T frames."""
 
 from __future__ import annotations

@@ -28,7 +28,7 @@ TEMPORAL = [m for m in METHODS if m != "bilateral"]
 
 
 def tonemapped(x):
-    """x / (1 + x), then the sRGB encoding (the project's display metric space, issue 2)."""
+    """x / (1 + x), then the sRGB encoding (the project's display metric space, rtdenoise.metrics)."""
     y = x.clamp_min(0) / (1 + x.clamp_min(0))
     return torch.where(y <= 0.0031308, 12.92 * y, 1.055 * y.clamp_min(1e-12) ** (1 / 2.4) - 0.055)
 
@@ -235,7 +235,7 @@ def test_each_method_lowers_error_of_the_noisy_input(method, seq_name, sequences
 @pytest.mark.parametrize("method", METHODS)
 def test_energy_is_conserved(method, seq_name, sequences, runs):
     """Over the sequence, output mean / reference mean is within 4 % (x1) of the noisy input's own ratio (the
-    denoisers seen in public came out 10-60 % darker, ALGORITHMS.md). Per frame a temporal filter mixes in
+    denoisers seen in public came out 10-60 % darker, docs/DENOISERS.md "Deviations"). Per frame a temporal filter mixes in
     earlier frames, so the sequence total is the quantity that must be kept. x2 allows 5 %: the jitter-aware
     upsampling shifts content by up to half an input pixel across the border (+1-2 % measured here)."""
     seq = sequences[seq_name]

@@ -1,4 +1,4 @@
-"""Numerical stability of every classical denoiser at the extremes (issue 4), on crops of a real render.
+"""Numerical stability of every classical denoiser at the extremes, on crops of a real render.
 
 Each case runs every method over several frames and checks numbers: the output is finite (and the state is,
 so NaN never enters the history), the right shape, and where a value is implied (black in -> black out), that.

@@ -1,7 +1,7 @@
 """A-SVGF's spatial filter with a per-pixel a-trous level count (1..5) driven by the estimated noise.
 
-Not in any reference implementation (ALGORITHMS.md): the design asks for fewer levels where the variance is
-low. A pixel p gets n(p) = clamp(ceil(log2(sqrt(var_p) / (target L_p))), min_levels, levels) levels, since each
+Not in the paper, Falcor or Q2RTX (docs/DENOISERS.md, "A-SVGF per-pixel level count"): this project asks for fewer levels where the
+variance is low. A pixel p gets n(p) = clamp(ceil(log2(sqrt(var_p) / (target L_p))), min_levels, levels) levels, since each
 5x5 B3 level roughly halves the remaining noise std. Level i then runs *only* on the pixels with n(p) > i: they
 are compacted into a list and their 24 taps are gathered by flat index (cost ~ active pixels x taps), while
 pixels that stopped keep their value (and are still read as taps by active neighbours).
@@ -20,7 +20,7 @@ from torch import Tensor
 from ..common.atrous import B3_SPLINE, masked_gaussian3
 from ..common.color import luminance
 from ..common.gbuffer import Guide
-from ..common.weights import EPS
+from ..common.weights import EPS, depth_exponent, luminance_exponent, normal_power
 from ..svgf.atrous import svgf_level
 
 
@@ -32,8 +32,13 @@ def level_count(illum: Tensor, variance: Tensor, hit: Tensor, params) -> Tensor:
     return (n * hit).long()
 
 
-def _pack(illum: Tensor, variance: Tensor, guide: Guide) -> Tensor:
-    """(B*H*W, 12) rows: illum 3, luminance 1, variance 1, depth 1, dz 1, normal 3, hit 1, prefiltered var 1.
+# the columns of a compacted row (:func:`_rows`): name -> channels, in order
+ROW = {"illumination": 3, "luminance": 1, "variance": 1, "depth": 1, "depth_width": 1, "normal": 3, "hit": 1,
+       "prefiltered_variance": 1}
+
+
+def _rows(illum: Tensor, variance: Tensor, guide: Guide) -> Tensor:
+    """(B*H*W, 12) rows with the :data:`ROW` columns, one per pixel.
 
     The 3x3 variance prefilter (1 channel, 9 taps) is done densely: it is ~3 % of a level's work, and the
     symmetric luminance weight needs it at the taps too, which are not only active pixels."""
@@ -42,53 +47,57 @@ def _pack(illum: Tensor, variance: Tensor, guide: Guide) -> Tensor:
     return t.permute(0, 2, 3, 1).reshape(-1, t.shape[1])
 
 
+def _columns(rows: Tensor) -> dict[str, Tensor]:
+    """The named columns of compacted rows (N, 12) -> {name: (N, C)}."""
+    return dict(zip(ROW, rows.split(list(ROW.values()), 1)))
+
+
 def sparse_level(illum: Tensor, variance: Tensor, guide: Guide, params, level: int, active: Tensor
                  ) -> tuple[Tensor, Tensor]:
     """SVGF level ``level`` computed only at the flat pixel indices ``active`` (1-D int64 into B*H*W).
 
-    Same weights as :func:`..svgf.atrous.svgf_weight` (luminance with the 3x3-prefiltered variance, depth, normal,
-    hit), same centre handling; returns the full (illumination, variance) with only the active pixels updated.
+    The weights are SVGF's (:func:`..svgf.atrous.svgf_weight`: luminance with the 3x3-prefiltered variance,
+    depth, normal, hit), computed by the same functions on (N, C) rows instead of (B, C, H, W) images; the same
+    centre handling. Returns the full (illumination, variance) with only the active pixels updated.
     """
     b, _, h, w = illum.shape
     step = 2 ** level
-    rows = _pack(illum, variance, guide)
+    rows = _rows(illum, variance, guide)
     bi = active // (h * w)
     y = (active // w) % h
     x = active % w
 
-    def at(dx: int, dy: int) -> tuple[Tensor, Tensor]:
+    def at(dx: int, dy: int) -> tuple[dict[str, Tensor], Tensor]:
         qx, qy = x + dx, y + dy
         ok = (qx >= 0) & (qx < w) & (qy >= 0) & (qy < h)
         q = bi * (h * w) + qy.clamp(0, h - 1) * w + qx.clamp(0, w - 1)
-        return rows.index_select(0, q), ok.to(rows.dtype)[:, None]
+        return _columns(rows.index_select(0, q)), ok.to(rows.dtype)[:, None]
 
     c, _ = at(0, 0)
-    gvar = c[:, 11:12]
     k = B3_SPLINE
     kc = k[2] * k[2]
-    num = kc * c[:, 0:3]
-    den = torch.full_like(gvar, kc)
-    vnum = kc * kc * c[:, 4:5]
+    num = kc * c["illumination"]
+    den = torch.full_like(c["prefiltered_variance"], kc)
+    vnum = kc * kc * c["variance"]
     for j in range(-2, 3):
         for i in range(-2, 3):
             if i == 0 and j == 0:
                 continue
             dx, dy = i * step, j * step
             r, ok = at(dx, dy)
-            var = 0.5 * (gvar + r[:, 11:12]) if params.symmetric_luminance_weight else gvar
-            e = ((c[:, 3:4] - r[:, 3:4]).abs() / (params.sigma_l * torch.sqrt(var.clamp_min(0) + EPS) + EPS)
-                 + (c[:, 5:6] - r[:, 5:6]).abs() / (params.sigma_z * c[:, 6:7].clamp_min(1e-8) * math.hypot(dx, dy)
-                                                    + 1e-6))
-            nd = (c[:, 7:10] * r[:, 7:10]).sum(1, keepdim=True).clamp(1e-8, 1.0) ** params.sigma_n
-            kw = k[i + 2] * k[j + 2] * torch.exp(-e) * nd * r[:, 10:11] * c[:, 10:11] * ok
-            num = num + kw * r[:, 0:3]
+            vq = r["prefiltered_variance"] if params.symmetric_luminance_weight else None
+            e = (luminance_exponent(c["luminance"], r["luminance"], params.sigma_l, c["prefiltered_variance"], vq)
+                 + depth_exponent(c["depth"], r["depth"], params.sigma_z, c["depth_width"], math.hypot(dx, dy)))
+            nd = normal_power(c["normal"], r["normal"], params.sigma_n)
+            kw = k[i + 2] * k[j + 2] * torch.exp(-e) * nd * r["hit"] * c["hit"] * ok
+            num = num + kw * r["illumination"]
             den = den + kw
-            vnum = vnum + kw * kw * r[:, 4:5]
+            vnum = vnum + kw * kw * r["variance"]
     new_rows = torch.cat([num / den, vnum / (den * den)], 1)  # (N, 4)
     flat = torch.cat([illum, variance], 1).permute(0, 2, 3, 1).reshape(-1, 4)
     flat = flat.index_copy(0, active, new_rows.to(flat.dtype))
-    out = flat.reshape(b, h, w, 4).permute(0, 3, 1, 2)
-    return out[:, 0:3].contiguous(), out[:, 3:4].contiguous()
+    illum_out, variance_out = flat.reshape(b, h, w, 4).permute(0, 3, 1, 2).split([3, 1], 1)
+    return illum_out.contiguous(), variance_out.contiguous()
 
 
 def dense_masked_level(illum: Tensor, variance: Tensor, guide: Guide, params, level: int, mask: Tensor

@@ -16,7 +16,7 @@ class ASVGFParams(SVGFParams):
     METHOD = "asvgf"
 
     gradient_tolerance: Tensor = knob(0.0, 0.0, 10.0, "|delta| below this (luminance units) is noise, not change",
-                                      "ALGORITHMS.md form; 0 = the paper")
+                                      "0 = the paper (Schied et al. 2018, eq. 10)")
     history_shrink_power: Tensor = knob(10.0, 0.0, 50.0, "history length after a change: h (1 - lambda)^power",
                                         "Q2RTX 10")
     gradient_iterations: int = setting(3, "a-trous iterations on the 1/3-res gradients (3x3 taps, step 2^i)",

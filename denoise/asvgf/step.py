@@ -10,6 +10,7 @@ from rtdenoise.frame import Frame
 
 from ..common.color import luminance
 from ..common.precision import storer
+from ..common.checks import check_frame
 from ..common.modulation import demodulate, remodulate
 from ..common.reproject import PrevGeometry, guard_history
 from ..svgf.atrous import atrous
@@ -43,6 +44,8 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_fre
 
     Returns (colour (B, 3, H_out, W_out), new :class:`ASVGFState` with ``antilag``, ``level_count``, ``stats``).
     """
+    if not branch_free:
+        check_frame(frame, "asvgf.step", "depth", "normal")
     demod = demodulate(frame, params.max_radiance, params.albedo_eps, need_position=frame.camera is not None,
                    specular_in_albedo=params.specular_in_albedo)
     state, ok = guard_history(state, frame, branch_free)

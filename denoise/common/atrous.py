@@ -4,7 +4,7 @@ One level at step s visits the taps offset by s * (i, j) for the separable kerne
 as a shifted view (:mod:`taps`). The method supplies ``weight(dx, dy, view)``: the edge-stopping weight of
 the tap, given a function returning the shifted view of any tensor it registered. The centre tap keeps its
 kernel weight with edge weight 1 (Falcor initialises the sums with the centre): a filter that zeroes or drops
-its centre tap loses energy (ALGORITHMS.md pitfalls).
+its centre tap loses energy (Falcor SVGFAtrous.ps.slang starts both sums at the centre).
 """
 
 from __future__ import annotations

@@ -30,7 +30,7 @@ def ycocg_to_rgb(ycc: Tensor) -> Tensor:
 def sanitize_radiance(x: Tensor, max_value: float) -> Tensor:
     """Make renderer radiance safe to filter: NaN -> 0, -Inf/negatives -> 0, +Inf and huge -> ``max_value``.
 
-    NaN must never reach a history buffer (issue trackers: NaN pixels staying black forever), and one +Inf
+    NaN must never reach a history buffer (a NaN in a history stays there: the pixel is black forever), and one +Inf
     or 1e6 firefly must not overflow L^2 in the moments, so radiance is clamped to a finite ceiling.
     """
     x = torch.nan_to_num(x, nan=0.0, posinf=max_value, neginf=0.0)

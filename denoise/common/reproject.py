@@ -1,8 +1,8 @@
 """Backward reprojection of history with SVGF's validity tests (Falcor SVGFReproject), shared by every method.
 
 Where to read: the previous frame was rendered with its own jitter, so the buffer index of this pixel's surface
-in the previous frame is (pixel_centre + jitter_t + motion) - 0.5 - jitter_{t-1} (ALGORITHMS.md, pitfalls;
-ignoring both jitters misaligned world positions by 0.01-0.03 units at 128x128).
+in the previous frame is (pixel_centre + jitter_t + motion) - 0.5 - jitter_{t-1} (docs/DENOISERS.md,
+"Conventions every method shares"; ignoring both jitters misaligned world positions by 0.01-0.03 units at 128x128).
 
 Validity of one bilinear tap (Falcor `isReprjValid`): on screen, both pixels hit geometry,
 |z_prev - z| / (fwidth(z) + 0.01) < depth_tolerance (10) and |n - n_prev| / (fwidth(n) + 0.01) < normal_tolerance
@@ -137,7 +137,7 @@ class _Taps:
         idx = (y.clamp(0, self.h - 1) * self.w + x.clamp(0, self.w - 1)).long()
         v = _gather(self.packed, idx)
         nh, cfg, g = self.nh, self.cfg, self.g
-        hist, z, n, hit = v[:, :nh], v[:, nh:nh + 1], v[:, nh + 1:nh + 4], v[:, nh + 4:nh + 5]
+        hist, z, n, hit = v[:, :nh], v[:, nh:nh + 1], v[:, nh + 1:nh + 4], v[:, nh + 4:nh + 5]  # packed in __init__
         t = cfg.temperature
         rz = (z - self.zref).abs() / (g.dz + 0.01)
         rn = (n - g.normal).norm(dim=1, keepdim=True) / (g.dn + 0.01)

@@ -1,7 +1,7 @@
 """Edge-stopping weights, one function per test, shared by the a-trous passes of SVGF, A-SVGF and ReLAX.
 
 Every weight is finite with finite gradients for all finite inputs (eps inside sqrt and denominators, pow of a
-base clamped above 0): a NaN born in a weight spreads over the image within a few a-trous levels (ALGORITHMS.md).
+base clamped above 0): a NaN born in a weight spreads over the image within a few a-trous levels (tests/test_denoise_stability.py).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ def luminance_exponent(l_p: Tensor, l_q: Tensor, sigma_l: Tensor | float, varian
     var is the centre's variance (SVGF, NRD) or, given ``variance_q``, the mean of both ends: the weight is then
     symmetric in p and q. With the centre's variance alone, a dark low-variance pixel rejects a bright tap
     while a bright high-variance pixel accepts dark ones, so every level moves energy from bright to dark and
-    the image darkens (measured: ReLAX lost 44 % of a static noisy scene's mean; ALGORITHMS.md pitfalls).
+    the image darkens (measured: ReLAX lost 44 % of a static noisy scene's mean; docs/DENOISERS.md, "Deviations").
     """
     var = variance_p if variance_q is None else 0.5 * (variance_p + variance_q)
     return (l_p - l_q).abs() / (sigma_l * torch.sqrt(var.clamp_min(0) + EPS) + EPS)

@@ -12,6 +12,7 @@ from ..common.gbuffer import Guide
 from ..common.taps import box_mean
 from ..common.weights import luminance_exponent
 from .history_fix import strided_5x5_mean
+from .pack import history, moments
 from .weights import geometry_weight, lobe_cos, normal_weight, roughness_weight
 
 
@@ -22,8 +23,8 @@ def variance_of(packed: Tensor, filtered: Tensor, hit: Tensor, branch_free: bool
     their first frames are filtered hard; never below the 5x5 variance of the signal's luminance. ``of_mean``
     divides by the history length h (the variance of the accumulated mean). ``branch_free`` always computes the
     5x5 estimate (same result without the host-side "any pixel young?" test: the ONNX export)."""
-    m = packed[:, 6:8]
-    h = packed[:, 8:9]
+    m = moments(packed)
+    h = history(packed)
     var = (m[:, 1:2] - m[:, 0:1] ** 2).clamp_min(0)
     young = h < 4
     if branch_free or bool(young.any()):
@@ -42,7 +43,7 @@ def young_spatial_mean(signal: Tensor, packed: Tensor, guide: Guide, params, bra
     branch, h < 4 there, filters the illumination it estimates the variance from; NRD's depth weight there is 1, a
     TODO in its code, so a silhouette would mix: the plane-distance weight keeps it from it). A roughness-0 pixel's
     own lobe admits no other normal, so without this its first frame is not spatially filtered at all."""
-    young = packed[:, 8:9] <= int(params.young_spatial_frames) + 0.5
+    young = history(packed) <= int(params.young_spatial_frames) + 0.5
     if not branch_free and not bool(young.any()):
         return signal
     cos_d = lobe_cos(torch.ones_like(guide.depth), params.lobe_angle_fraction, params.lobe_angle_slack_deg)
@@ -58,16 +59,17 @@ def relax_atrous(signal: Tensor, variance: Tensor, guide: Guide, roughness: Tens
     for i in range(int(params.atrous_iterations)):
         step = 2 ** i
         lum = luminance(signal)
-        v = Views({"l": lum, "x": g.position, "n": g.normal, "hit": g.hit, "r": r, "var": variance}, step)
+        v = Views({"luminance": lum, "position": g.position, "normal": g.normal, "hit": g.hit, "roughness": r,
+                   "variance": variance}, step)
 
         def weight(dx: int, dy: int, vw: Views) -> Tensor:
             w = (vw("hit", dx, dy) * g.hit
-                 * geometry_weight(g.position, g.normal, g.depth, vw("x", dx, dy), params.depth_threshold)
-                 * normal_weight(g.normal, vw("n", dx, dy), cos_l)
-                 * torch.exp(-luminance_exponent(lum, vw("l", dx, dy), phi_l, variance,
-                                                 vw("var", dx, dy) if params.symmetric_luminance_weight else None)))
+                 * geometry_weight(g.position, g.normal, g.depth, vw("position", dx, dy), params.depth_threshold)
+                 * normal_weight(g.normal, vw("normal", dx, dy), cos_l)
+                 * torch.exp(-luminance_exponent(lum, vw("luminance", dx, dy), phi_l, variance,
+                                                 vw("variance", dx, dy) if params.symmetric_luminance_weight else None)))
             if specular:
-                w = w * roughness_weight(r, vw("r", dx, dy), params.roughness_fraction)
+                w = w * roughness_weight(r, vw("roughness", dx, dy), params.roughness_fraction)
             return w
 
         signal, variance = atrous_level(signal, variance, step, GAUSS3_NRD, v, weight)

@@ -7,6 +7,7 @@ from torch import Tensor
 
 from ..common.color import rgb_to_ycocg, ycocg_to_rgb
 from ..common.taps import box_clamp
+from .pack import fast, history, moments, pack, slow
 
 
 def history_clamp(packed: Tensor, hit: Tensor, sigma_scale: Tensor) -> Tensor:
@@ -17,7 +18,7 @@ def history_clamp(packed: Tensor, hit: Tensor, sigma_scale: Tensor) -> Tensor:
     """
     # the box always contains the pixel's own fast value: a pixel on an edge lies outside its neighbourhood's
     # mean +- 2 sigma and would otherwise be clamped even with no history at all (frame 0, slow == fast)
-    clamped = box_clamp(rgb_to_ycocg(packed[:, 0:3]), rgb_to_ycocg(packed[:, 3:6]), 2, sigma_scale, hit)
+    clamped = box_clamp(rgb_to_ycocg(slow(packed)), rgb_to_ycocg(fast(packed)), 2, sigma_scale, hit)
     rgb = ycocg_to_rgb(clamped).clamp_min(0)
-    rgb = torch.where(hit > 0, rgb, packed[:, 0:3])
-    return torch.cat([rgb, packed[:, 3:]], 1)
+    rgb = torch.where(hit > 0, rgb, slow(packed))
+    return pack(rgb, fast(packed), moments(packed), history(packed))

@@ -10,6 +10,7 @@ from torch import Tensor
 from ..common.gbuffer import Guide
 from ..common.reproject import _gather
 from ..common.taps import Padded
+from .pack import COLOURS_AND_MOMENTS, history
 from .params import pixel_radius
 from .weights import geometry_weight, lobe_cos, normal_weight
 
@@ -24,7 +25,7 @@ def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, 
     tests and no Python stride values, which depend on the image height (the ONNX export, any size per file).
     """
     n = int(params.history_fix_frames)
-    h = packed[:, 8:9]
+    h = history(packed)
     if n <= 0:
         return packed
     base = pixel_radius(params.history_fix_stride, params, packed.shape[-2])
@@ -37,18 +38,18 @@ def history_fix(packed: Tensor, guide: Guide, roughness: Tensor | None, params, 
     g = guide
     r = roughness if roughness is not None else torch.ones_like(g.depth)
     cos_l = lobe_cos(r, params.lobe_angle_fraction, params.lobe_angle_slack_deg)
-    col = packed[:, 0:8]  # slow and fast colour and the luminance moments (NRD blurs the 2nd moment with them)
+    col = packed[:, COLOURS_AND_MOMENTS]  # NRD blurs the 2nd moment with the colours
     out = col
     if branch_free:
         out = _per_pixel_stride(col, g, cos_l, stride_of_pixel, params.depth_threshold)
-        return torch.cat([torch.where(young, out, col), packed[:, 8:]], 1)
+        return torch.cat([torch.where(young, out, col), history(packed)], 1)
     strides = sorted({int(round(base / (1 + k))) for k in range(1, n + 1)} - {0})
     for st in strides:
         sel = young & (stride_of_pixel == st)
         if not bool(sel.any()):
             continue
         out = torch.where(sel, strided_5x5_mean(col, g, cos_l, st, params.depth_threshold), out)
-    return torch.cat([out, packed[:, 8:]], 1)
+    return torch.cat([out, history(packed)], 1)
 
 
 def strided_5x5_mean(col: Tensor, g: Guide, cos_l: Tensor, stride: int, threshold: Tensor) -> Tensor:
@@ -87,10 +88,11 @@ def _per_pixel_stride(col: Tensor, g: Guide, cos_l: Tensor, stride: Tensor, thre
                 continue
             qx, qy = xs + i * st, ys + j * st
             on = ((qx >= 0) & (qx < w) & (qy >= 0) & (qy < h)).to(col.dtype)
-            v = _gather(packed, qy.clamp(0, h - 1) * w + qx.clamp(0, w - 1))
-            wq = (v[:, c + 6:c + 7] * on * g.hit
-                  * geometry_weight(g.position, g.normal, g.depth, v[:, c:c + 3], threshold)
-                  * normal_weight(g.normal, v[:, c + 3:c + 6], cos_l))
-            num = num + wq * v[:, 0:c]
+            col_q, position_q, normal_q, hit_q = _gather(packed, qy.clamp(0, h - 1) * w + qx.clamp(0, w - 1)
+                                                         ).split([c, 3, 3, 1], 1)
+            wq = (hit_q * on * g.hit
+                  * geometry_weight(g.position, g.normal, g.depth, position_q, threshold)
+                  * normal_weight(g.normal, normal_q, cos_l))
+            num = num + wq * col_q
             den = den + wq
     return num / den

@@ -9,6 +9,7 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 
 from ..common.precision import storer
+from ..common.checks import check_frame
 from ..common.modulation import remodulate
 from ..common.reproject import PrevGeometry, guard_history
 from ..common.state import select_history
@@ -17,6 +18,7 @@ from .atrous import relax_atrous, variance_of, young_spatial_mean
 from .demodulate import DEMOD_EPS, Signals, split
 from .history_clamp import history_clamp
 from .history_fix import history_fix
+from .pack import history, slow
 from .params import RelaxParams, RelaxState, pixel_radius
 from .prepass import prepass
 from .temporal import fresh, temporal
@@ -54,6 +56,8 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
     Returns:
         (colour (B, 3, H_out, W_out) in the frame's dtype, new state).
     """
+    if not branch_free:
+        check_frame(frame, "relax.step", "depth", "normal", "position")
     s = split(frame, params.max_radiance)
     diff, spec = prepass_signals(frame, s, params)
     state, ok = guard_history(state, frame, branch_free)
@@ -98,7 +102,7 @@ def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, para
             continue
         pack = history_fix(pack, g, g.roughness if specular else None, params, branch_free)
         pack = history_clamp(pack, g.hit, params.clamp_sigma_scale)
-        sig = pack[:, 0:3]
+        sig = slow(pack)
         if params.anti_firefly:
             sig = anti_firefly(sig, g.hit)
         var = variance_of(pack, sig, g.hit, branch_free, params.variance_of_mean)
@@ -108,7 +112,7 @@ def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, para
     (d_pack, d_out), spec_res = outs[0], outs[1]
     s_out = None if spec_res is None else spec_res[1]
     # the reprojection confidence from the diffuse history length: h = conf (h_prev + 1) + (1 - conf), h_prev >= 1
-    confidence = (d_pack[:, 8:9] - 1).clamp(0, 1)
+    confidence = (history(d_pack) - 1).clamp(0, 1)
     filtered, factors = [d_out], [s.diffuse_factor]
     if s_out is not None:
         filtered, factors = filtered + [s_out], factors + [s.specular_factor]

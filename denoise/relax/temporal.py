@@ -20,6 +20,7 @@ from rtdenoise.frame import Frame
 from ..common.color import lerp, luminance
 from ..common.reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
 from .demodulate import Signals
+from .pack import CHANNELS, fast, history, moments, pack, slow
 
 
 def dominant_factor(n_dot_v: Tensor, roughness: Tensor) -> Tensor:
@@ -58,20 +59,20 @@ def accumulate(current: Tensor, hist: Tensor, conf: Tensor, max_frames: int, fas
     """Slow = lerp(hist, cur, 1 / h), h = min(h + 1, max) (1 after a reset); fast the same capped at fast_frames;
     moments (L, L^2) at the fast rate. Returns the packed (slow 3, fast 3, moments 2, h 1)."""
     one = torch.ones_like(conf)
-    h = conf * torch.clamp(hist[:, 8:9].clamp_min(0) + 1, max=float(max_frames)) + (1 - conf) * one
+    h = conf * torch.clamp(history(hist).clamp_min(0) + 1, max=float(max_frames)) + (1 - conf) * one
     a = 1 / h
     a_fast = torch.maximum(a, one / fast_frames)
     lum = luminance(current)
-    slow = lerp(hist[:, 0:3], current, a)
-    fast = lerp(hist[:, 3:6], current, a_fast)
-    m = lerp(hist[:, 6:8], torch.cat([lum, lum * lum], 1), a_fast)
-    return torch.cat([slow, fast, m, h], 1)
+    slow_colour = lerp(slow(hist), current, a)
+    fast_colour = lerp(fast(hist), current, a_fast)
+    m = lerp(moments(hist), torch.cat([lum, lum * lum], 1), a_fast)
+    return pack(slow_colour, fast_colour, m, h)
 
 
 def fresh(current: Tensor) -> Tensor:
     """The packed history of a pixel seen for the first time."""
     lum = luminance(current)
-    return torch.cat([current, current, lum, lum * lum, torch.ones_like(lum)], 1)
+    return pack(current, current, torch.cat([lum, lum * lum], 1), torch.ones_like(lum))
 
 
 def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None, state, params
@@ -87,12 +88,12 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
     packs = [state.diffuse.to(dtype)] + ([state.specular.to(dtype)] if specular is not None and
                                        state.specular is not None else [])
     hist, conf = reproject(coords, s.guide, state.prev, torch.cat(packs, 1), cfg)
-    d = accumulate(diffuse, hist[:, :9], conf, params.max_accumulated_frames_diffuse, params.fast_history_frames)
+    d = accumulate(diffuse, hist[:, :CHANNELS], conf, params.max_accumulated_frames_diffuse, params.fast_history_frames)
     if specular is None:
         return d, None
     if state.specular is None:
         return d, fresh(specular)
-    sh, sc = hist[:, 9:18], conf
+    sh, sc = hist[:, CHANNELS:2 * CHANNELS], conf
     if params.virtual_motion and frame.camera is not None and state.prev.camera is not None:
         vcoords = virtual_coords(s, frame, state.prev, s.specular_hitdist if s.specular_hitdist is not None
                                  else torch.zeros_like(s.guide.depth), coords)

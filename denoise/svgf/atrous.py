@@ -19,10 +19,12 @@ def svgf_weight(params, step: int):
 
     def weight(dx: int, dy: int, v: Views) -> Tensor:
         c = v.centre
-        vq = v("gvar", dx, dy) if params.symmetric_luminance_weight else None
-        e = (luminance_exponent(c["l"], v("l", dx, dy), params.sigma_l, c["gvar"], vq)
-             + depth_exponent(c["z"], v("z", dx, dy), params.sigma_z, c["dz"], math.hypot(dx, dy)))
-        return torch.exp(-e) * normal_power(c["n"], v("n", dx, dy), params.sigma_n) * v("hit", dx, dy) * c["hit"]
+        var_q = v("prefiltered_variance", dx, dy) if params.symmetric_luminance_weight else None
+        e = (luminance_exponent(c["luminance"], v("luminance", dx, dy), params.sigma_l, c["prefiltered_variance"],
+                                var_q)
+             + depth_exponent(c["depth"], v("depth", dx, dy), params.sigma_z, c["depth_width"], math.hypot(dx, dy)))
+        return (torch.exp(-e) * normal_power(c["normal"], v("normal", dx, dy), params.sigma_n) * v("hit", dx, dy)
+                * c["hit"])
 
     return weight
 
@@ -30,8 +32,8 @@ def svgf_weight(params, step: int):
 def atrous_views(illum: Tensor, variance: Tensor, guide: Guide, step: int) -> Views:
     """Shifted views for one level: luminance, prefiltered variance (Falcor: 3x3 gaussian each level), geometry."""
     gvar = masked_gaussian3(variance, guide.hit)
-    return Views({"l": luminance(illum), "gvar": gvar, "z": guide.depth, "dz": guide.dz, "n": guide.normal,
-                  "hit": guide.hit}, 2 * step)
+    return Views({"luminance": luminance(illum), "prefiltered_variance": gvar, "depth": guide.depth,
+                  "depth_width": guide.dz, "normal": guide.normal, "hit": guide.hit}, 2 * step)
 
 
 def svgf_level(illum: Tensor, variance: Tensor, guide: Guide, params, level: int) -> tuple[Tensor, Tensor]:

@@ -24,7 +24,7 @@ def spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, pa
     * max(0, n.n)^sigma_n, illumination and moments averaged, variance boosted by 4 / h."""
     r = int(params.spatial_variance_radius)
     lum = luminance(illum)
-    v = Views({"z": guide.depth, "n": guide.normal, "hit": guide.hit, "l": lum}, r)
+    v = Views({"depth": guide.depth, "normal": guide.normal, "hit": guide.hit, "luminance": lum}, r)
     pi, pm = Padded(illum, r), Padded(moments, r)
     hp = guide.hit
     num_i, num_m, den = illum.clone(), moments.clone(), torch.ones_like(lum)
@@ -32,9 +32,10 @@ def spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, pa
         for dx in range(-r, r + 1):
             if dx == 0 and dy == 0:
                 continue
-            e = ((lum - v("l", dx, dy)).abs() / params.sigma_l
-                 + depth_exponent(guide.depth, v("z", dx, dy), 3.0, guide.dz, math.hypot(dx, dy)))
-            w = torch.exp(-e) * normal_power(guide.normal, v("n", dx, dy), params.sigma_n) * v("hit", dx, dy) * hp
+            e = ((lum - v("luminance", dx, dy)).abs() / params.sigma_l
+                 + depth_exponent(guide.depth, v("depth", dx, dy), 3.0, guide.dz, math.hypot(dx, dy)))
+            w = (torch.exp(-e) * normal_power(guide.normal, v("normal", dx, dy), params.sigma_n) * v("hit", dx, dy)
+                 * hp)
             num_i = num_i + w * pi.tap(dx, dy)
             num_m = num_m + w * pm.tap(dx, dy)
             den = den + w

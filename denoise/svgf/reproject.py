@@ -55,10 +55,13 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     if state is None:  # first frame: no temporal work at all
         return demod.illumination, cur_m, one, None, torch.zeros_like(one)
     hist, conf = reproject_history(frame, demod, state, params, antilag_prev)
-    h_prev = hist[:, 5:6].clamp_min(0)
+    # the packed history of reproject_history: illumination 3, moments 2, history length 1[, lambda 1]
+    prev_illum, prev_moments, prev_h, prev_antilag = hist.split([3, 2, 1, 1], 1) if antilag_prev is not None else (
+        *hist.split([3, 2, 1], 1), None)
+    h_prev = prev_h.clamp_min(0)
     antilag = None
     if antilag_prev is not None:
-        antilag = hist[:, 6:7].clamp(0, 1) * conf
+        antilag = prev_antilag.clamp(0, 1) * conf
         h_prev = h_prev * (1 - antilag) ** params.history_shrink_power
     h = conf * torch.clamp(h_prev + 1, max=float(params.max_history)) + (1 - conf) * one
     a_c = torch.maximum(1 / h, params.alpha_color * one)
@@ -67,8 +70,8 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
         a_c = lerp(a_c, one, antilag)
         a_m = lerp(a_m, one, antilag)
     # where conf = 0, h = 1 and alpha = 1: the history (zeroed by reproject) is not mixed in at all
-    illum = lerp(hist[:, 0:3], demod.illumination, a_c)
-    moments = lerp(hist[:, 3:5], cur_m, a_m)
+    illum = lerp(prev_illum, demod.illumination, a_c)
+    moments = lerp(prev_moments, cur_m, a_m)
     if history_ok is not None:
         ok = history_ok
         illum, moments = select_history(ok, illum, demod.illumination), select_history(ok, moments, cur_m)

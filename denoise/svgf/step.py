@@ -9,6 +9,7 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 
 from ..common.precision import storer
+from ..common.checks import check_frame
 from ..common.modulation import demodulate, remodulate
 from ..common.reproject import PrevGeometry, guard_history
 from .atrous import atrous
@@ -41,6 +42,8 @@ def step(frame: Frame, state: SVGFState | None, params: SVGFParams, branch_free:
     Returns:
         (colour (B, 3, H_out, W_out) in the frame's dtype, new :class:`SVGFState`).
     """
+    if not branch_free:
+        check_frame(frame, "svgf.step", "depth", "normal")
     demod = demodulate(frame, params.max_radiance, params.albedo_eps, need_position=frame.camera is not None,
                    specular_in_albedo=params.specular_in_albedo)
     state, ok = guard_history(state, frame, branch_free)
