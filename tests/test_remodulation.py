@@ -84,10 +84,10 @@ def test_an_unchanged_view_is_a_fixed_point_and_a_switched_off_emitter_goes_dark
 def state_factors_now(method, f):
     """This frame's own factors, packed as the method packs them."""
     from rtdenoise.denoise.common.modulation import demodulate
-    from rtdenoise.denoise.relax.demodulate import split
+    from rtdenoise.denoise.relax.demodulate import demodulate_signals
 
     if method == "relax":
-        s = split(f, 65504.0)
+        s = demodulate_signals(f, 65504.0)
         return [torch.cat([t for t in (s.diffuse_factor, s.specular_factor, s.emission) if t is not None], 1)]
     d = demodulate(f, 65504.0, 1e-3, specular_in_albedo=True)
     return [d.factor if d.emission is None else torch.cat([d.factor, d.emission], 1)]

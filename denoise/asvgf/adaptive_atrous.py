@@ -1,8 +1,8 @@
 """A-SVGF's spatial filter with a per-pixel a-trous level count (1..5) driven by the estimated noise.
 
-Not in the paper, Falcor or Q2RTX (docs/DENOISERS.md, "A-SVGF per-pixel level count"): this project asks for fewer levels where the
-variance is low. A pixel p gets n(p) = clamp(ceil(log2(sqrt(var_p) / (target L_p))), min_levels, levels) levels, since each
-5x5 B3 level roughly halves the remaining noise std. Level i then runs *only* on the pixels with n(p) > i: they
+Not in the paper, Falcor or Q2RTX (docs/DENOISERS.md, "A-SVGF per-pixel level count"): this project asks for
+fewer levels where the variance is low. A pixel p gets n(p) = clamp(ceil(log2(sqrt(var_p) / (target L_p))),
+min_levels, levels) levels, since each 5x5 B3 level roughly halves the remaining noise std. Level i then runs *only* on the pixels with n(p) > i: they
 are compacted into a list and their 24 taps are gathered by flat index (cost ~ active pixels x taps), while
 pixels that stopped keep their value (and are still read as taps by active neighbours).
 :func:`dense_masked_level` is the same computation done densely (for tests and the benchmark comparison), and

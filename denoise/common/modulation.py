@@ -107,7 +107,8 @@ def demodulate(frame: Frame, max_radiance: float, albedo_eps: float, need_positi
     else:
         factor = torch.ones_like(color)
     signal = color if emission is None else (color - emission).clamp_min(0)
-    return Demodulated(color, emission, factor, divide_by_factor(signal, factor, albedo_eps), guide, dtype, compute_dtype)
+    illumination = divide_by_factor(signal, factor, albedo_eps)
+    return Demodulated(color, emission, factor, illumination, guide, dtype, compute_dtype)
 
 
 def _ycocg(x: Tensor) -> Tensor:

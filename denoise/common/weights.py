@@ -1,7 +1,8 @@
 """Edge-stopping weights, one function per test, shared by the a-trous passes of SVGF, A-SVGF and ReLAX.
 
 Every weight is finite with finite gradients for all finite inputs (eps inside sqrt and denominators, pow of a
-base clamped above 0): a NaN born in a weight spreads over the image within a few a-trous levels (tests/test_denoise_stability.py).
+base clamped above 0): a NaN born in a weight spreads over the image within a few a-trous levels
+(tests/test_denoise_stability.py).
 """
 
 from __future__ import annotations

@@ -66,8 +66,9 @@ def relax_atrous(signal: Tensor, variance: Tensor, guide: Guide, roughness: Tens
             w = (vw("hit", dx, dy) * g.hit
                  * geometry_weight(g.position, g.normal, g.depth, vw("position", dx, dy), params.depth_threshold)
                  * normal_weight(g.normal, vw("normal", dx, dy), cos_l)
-                 * torch.exp(-luminance_exponent(lum, vw("luminance", dx, dy), phi_l, variance,
-                                                 vw("variance", dx, dy) if params.symmetric_luminance_weight else None)))
+                 * torch.exp(-luminance_exponent(
+                     lum, vw("luminance", dx, dy), phi_l, variance,
+                     vw("variance", dx, dy) if params.symmetric_luminance_weight else None)))
             if specular:
                 w = w * roughness_weight(r, vw("roughness", dx, dy), params.roughness_fraction)
             return w

@@ -52,7 +52,7 @@ def reconstruct_hitdist(hitdist: Tensor, hit: Tensor) -> Tensor:
     return torch.where(valid > 0, hitdist, s / n.clamp_min(1)) * hit
 
 
-def split(frame: Frame, max_radiance: float) -> Signals:
+def demodulate_signals(frame: Frame, max_radiance: float) -> Signals:
     """Read the frame into ReLAX's signals. Without ``specular`` (contents.specular false) the diffuse signal is
     colour minus emission and the whole specular path is skipped."""
     frame.require("color", "depth", "normal", "position")
@@ -61,7 +61,9 @@ def split(frame: Frame, max_radiance: float) -> Signals:
     g = make_guide(frame, compute_dtype, need_position=True, need_roughness=True)
     hit = g.hit
     color = sanitize_radiance(frame.color.to(compute_dtype), max_radiance)
-    emission = None if frame.emission is None else sanitize_radiance(frame.emission.to(compute_dtype), max_radiance) * hit
+    emission = None
+    if frame.emission is not None:
+        emission = sanitize_radiance(frame.emission.to(compute_dtype), max_radiance) * hit
     rough = g.roughness if g.roughness is not None else torch.ones_like(hit)
     albedo = sanitize_albedo(frame.albedo.to(compute_dtype)) if frame.albedo is not None else torch.ones_like(color)
     if frame.specular_albedo is not None:

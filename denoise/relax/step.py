@@ -15,7 +15,7 @@ from ..common.reproject import PrevGeometry, guard_history
 from ..common.state import select_history
 from .anti_firefly import anti_firefly
 from .atrous import relax_atrous, variance_of, young_spatial_mean
-from .demodulate import DEMOD_EPS, Signals, split
+from .demodulate import DEMOD_EPS, Signals, demodulate_signals
 from .history_clamp import history_clamp
 from .history_fix import history_fix
 from .pack import history, slow
@@ -58,14 +58,14 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
     """
     if not branch_free:
         check_frame(frame, "relax.step", "depth", "normal", "position")
-    s = split(frame, params.max_radiance)
+    s = demodulate_signals(frame, params.max_radiance)
     diff, spec = prepass_signals(frame, s, params)
     state, ok = guard_history(state, frame, branch_free)
     d_pack, s_pack = temporal(frame, s, diff, spec, state, params)
     if ok is not None:
         d_pack = select_history(ok, d_pack, fresh(diff))
         s_pack = None if s_pack is None else select_history(ok, s_pack, fresh(spec))
-    return finish(frame, s, d_pack, s_pack, params, None if state is None else state.factors, ok)
+    return filter_and_remodulate(frame, s, d_pack, s_pack, params, None if state is None else state.factors, ok)
 
 
 def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tensor, Tensor | None]:
@@ -83,8 +83,9 @@ def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tens
     return diff, spec
 
 
-def finish(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, params: RelaxParams,
-           prev_factors: Tensor | None = None, history_ok: Tensor | None = None) -> tuple[Tensor, RelaxState]:
+def filter_and_remodulate(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, params: RelaxParams,
+                          prev_factors: Tensor | None = None, history_ok: Tensor | None = None
+                          ) -> tuple[Tensor, RelaxState]:
     """Everything after the temporal pass: history fix, clamp, anti-firefly, a-trous, remodulation, new state.
 
     ``prev_factors``: the previous state's supersampled factors (None: start them afresh). They follow the diffuse
