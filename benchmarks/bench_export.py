@@ -68,7 +68,7 @@ def valid_history(method: str, w: int, h: int):
     step = FilterStep(method, resolve_params(method)).eval()
     args = list(example_inputs(step, w, h))
     names = step.input_names()
-    args[-1] = torch.ones_like(args[-1])
+    args[names.index("prev_valid")] = torch.ones_like(args[names.index("prev_valid")])
     args[names.index("prev_hit")] = torch.ones_like(args[names.index("prev_hit")])
     args[names.index("prev_depth")] = args[names.index("depth")].clone()
     args[names.index("prev_normal")] = args[names.index("normal")].clone()
