@@ -49,7 +49,7 @@ import torch
 from torch import Tensor
 
 from rtdenoise.frame import Frame
-from rtdenoise.resample import finite_motion, output_grid, warp_previous_output
+from rtdenoise.resample import finite_motion, warp_previous_output
 
 from .color import rgb_to_ycocg, sanitize_radiance, ycocg_to_rgb
 from .gbuffer import Guide, make_guide

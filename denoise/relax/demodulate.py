@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import torch
@@ -38,7 +37,7 @@ def demodulation_factors(albedo: Tensor, f_env: Tensor, roughness: Tensor) -> tu
     """NRD: diffuse lerp(0.02, 1, (1 - F_env) albedo), specular lerp(0.02, 1, F_env lerp(0.1, 1, r)).
 
     F_env is format v1's ``specular_albedo`` (the directional albedo of the specular lobe); the 0.02 floor keeps
-    black surfaces filterable and the exact inverse in :func:`remodulate` keeps energy.
+    black surfaces filterable and the exact inverse in :func:`..common.modulation.remodulate` keeps energy.
     """
     return lerp(0.02, 1.0, (1 - f_env) * albedo), lerp(0.02, 1.0, f_env * lerp(0.1, 1.0, roughness))
 
