@@ -1,8 +1,8 @@
 """Backward reprojection of history with SVGF's validity tests (Falcor SVGFReproject), shared by every method.
 
 Where to read: the previous frame was rendered with its own jitter, so the buffer index of this pixel's surface
-in the previous frame is (pixel_centre + jitter_t + motion) - 0.5 - jitter_{t-1} (ALGORITHMS.md, pitfalls;
-ignoring both jitters misaligned world positions by 0.01-0.03 units at 128x128).
+in the previous frame is (pixel_centre + jitter_t + motion) - 0.5 - jitter_{t-1} (docs/DENOISERS.md,
+"Conventions every method shares"; ignoring both jitters misaligned world positions by 0.01-0.03 units at 128x128).
 
 Validity of one bilinear tap (Falcor `isReprjValid`): on screen, both pixels hit geometry,
 |z_prev - z| / (fwidth(z) + 0.01) < depth_tolerance (10) and |n - n_prev| / (fwidth(n) + 0.01) < normal_tolerance
@@ -13,6 +13,7 @@ sigmoid((tolerance - ratio) / temperature), that tuning can differentiate; tempe
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import torch
@@ -22,19 +23,38 @@ from rtdenoise.camera import pixel_centres, project
 from rtdenoise.frame import Camera
 
 from .gbuffer import Guide
+from .state import Slot, carried, history_ok, parts
+
+
+def _camera(t: dict[str, Tensor]) -> Camera:
+    return Camera(t["to_world"], t["fov_x"], torch.zeros_like(t["fov_x"]), torch.zeros_like(t["fov_x"]))
 
 
 @dataclass
 class PrevGeometry:
     """What reprojection needs of the previous frame (kept in every method's state)."""
 
-    depth: Tensor  # (B, 1, H, W), 0 on background
-    normal: Tensor  # (B, 3, H, W)
-    hit: Tensor  # (B, 1, H, W) 0/1
-    jitter: Tensor  # (B, 2) input pixels
-    camera: Camera | None = None
-    object_id: Tensor | None = None
+    depth: Tensor = carried(("B", 1, "H", "W"), "last frame's sanitised depth (0 on background): the reprojection "
+                                                "depth test")
+    normal: Tensor = carried(("B", 3, "H", "W"), "last frame's sanitised normal (0 on background)")
+    hit: Tensor = carried(("B", 1, "H", "W"), "1 where last frame's pixel hit a surface with finite G-buffers")
+    jitter: Tensor = carried(("B", 2), "last frame's jitter (input pixels)", dtype="float32")
+    camera: Camera | None = parts(
+        {"camera_to_world": ("to_world", Slot(("B", 4, 4), "last frame's camera-to-world (Mitsuba convention)",
+                                              "float64")),
+         "fov_x": ("fov_x", Slot(("B",), "last frame's horizontal field of view, degrees", "float64"))}, _camera)
+    object_id: Tensor | None = None  # not in the ONNX graphs (use_object_id is not exported)
     position: Tensor | None = None
+
+    def trusted(self, camera: Camera, ok: Tensor) -> "PrevGeometry":
+        """The branch-free form's guard: where the history is not valid (``ok`` (B, 1, 1, 1) False) the previous
+        camera is the current one, so reprojection never inverts an engine's zero-filled matrix (the temporal
+        result is discarded there anyway)."""
+        okc = ok.reshape(-1, 1, 1)
+        okf = ok.reshape(-1)
+        cam = Camera(torch.where(okc, self.camera.to_world, camera.to_world),
+                     torch.where(okf, self.camera.fov_x, camera.fov_x), camera.near, camera.far)
+        return dataclasses.replace(self, camera=cam)
 
     @staticmethod
     def of(guide: Guide, jitter: Tensor | None, camera: Camera | None, store) -> "PrevGeometry":
@@ -43,6 +63,15 @@ class PrevGeometry:
         return PrevGeometry(store(guide.depth), store(guide.normal), store(guide.hit), j.detach(), camera,
                             None if guide.object_id is None else store(guide.object_id),
                             None if guide.position is None else store(guide.position))
+
+
+def guard_history(state, frame, branch_free: bool):
+    """(state, history_ok) for a step: ``history_ok`` None on the torch path; in the branch-free form
+    ``state.valid > 0.5`` (B, 1, 1, 1) bool, and the state's previous camera trusted only there."""
+    if not branch_free:
+        return state, None
+    ok = history_ok(state)
+    return dataclasses.replace(state, prev=state.prev.trusted(frame.camera, ok)), ok
 
 
 @dataclass
@@ -108,7 +137,7 @@ class _Taps:
         idx = (y.clamp(0, self.h - 1) * self.w + x.clamp(0, self.w - 1)).long()
         v = _gather(self.packed, idx)
         nh, cfg, g = self.nh, self.cfg, self.g
-        hist, z, n, hit = v[:, :nh], v[:, nh:nh + 1], v[:, nh + 1:nh + 4], v[:, nh + 4:nh + 5]
+        hist, z, n, hit = v[:, :nh], v[:, nh:nh + 1], v[:, nh + 1:nh + 4], v[:, nh + 4:nh + 5]  # packed in __init__
         t = cfg.temperature
         rz = (z - self.zref).abs() / (g.dz + 0.01)
         rn = (n - g.normal).norm(dim=1, keepdim=True) / (g.dn + 0.01)

@@ -11,7 +11,6 @@ world positions, which needs 3D object motion and would reject every moving obje
 
 from __future__ import annotations
 
-
 import torch
 from torch import Tensor
 
@@ -21,6 +20,7 @@ from rtdenoise.frame import Frame
 from ..common.color import lerp, luminance
 from ..common.reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
 from .demodulate import Signals
+from .pack import CHANNELS, fast, history, moments, pack, slow
 
 
 def dominant_factor(n_dot_v: Tensor, roughness: Tensor) -> Tensor:
@@ -59,20 +59,20 @@ def accumulate(current: Tensor, hist: Tensor, conf: Tensor, max_frames: int, fas
     """Slow = lerp(hist, cur, 1 / h), h = min(h + 1, max) (1 after a reset); fast the same capped at fast_frames;
     moments (L, L^2) at the fast rate. Returns the packed (slow 3, fast 3, moments 2, h 1)."""
     one = torch.ones_like(conf)
-    h = conf * torch.clamp(hist[:, 8:9].clamp_min(0) + 1, max=float(max_frames)) + (1 - conf) * one
+    h = conf * torch.clamp(history(hist).clamp_min(0) + 1, max=float(max_frames)) + (1 - conf) * one
     a = 1 / h
     a_fast = torch.maximum(a, one / fast_frames)
     lum = luminance(current)
-    slow = lerp(hist[:, 0:3], current, a)
-    fast = lerp(hist[:, 3:6], current, a_fast)
-    m = lerp(hist[:, 6:8], torch.cat([lum, lum * lum], 1), a_fast)
-    return torch.cat([slow, fast, m, h], 1)
+    slow_colour = lerp(slow(hist), current, a)
+    fast_colour = lerp(fast(hist), current, a_fast)
+    m = lerp(moments(hist), torch.cat([lum, lum * lum], 1), a_fast)
+    return pack(slow_colour, fast_colour, m, h)
 
 
 def fresh(current: Tensor) -> Tensor:
     """The packed history of a pixel seen for the first time."""
     lum = luminance(current)
-    return torch.cat([current, current, lum, lum * lum, torch.ones_like(lum)], 1)
+    return pack(current, current, torch.cat([lum, lum * lum], 1), torch.ones_like(lum))
 
 
 def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None, state, params
@@ -80,25 +80,25 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
     """Accumulate both signals; returns their packed histories (B, 9, H, W) (specular None when absent)."""
     if state is None:  # single frame / first frame: no temporal work
         return fresh(diffuse), None if specular is None else fresh(specular)
-    cdt = s.cdt
+    dtype = s.compute_dtype
     cfg = ReprojectConfig(params.depth_tolerance, params.normal_tolerance, params.temperature, False,
                           params.fallback_3x3)
     motion = frame.motion if frame.motion is not None else torch.zeros_like(s.color[:, :2])
-    coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(cdt)
-    packs = [state.diffuse.to(cdt)] + ([state.specular.to(cdt)] if specular is not None and
+    coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(dtype)
+    packs = [state.diffuse.to(dtype)] + ([state.specular.to(dtype)] if specular is not None and
                                        state.specular is not None else [])
     hist, conf = reproject(coords, s.guide, state.prev, torch.cat(packs, 1), cfg)
-    d = accumulate(diffuse, hist[:, :9], conf, params.max_accumulated_frames_diffuse, params.fast_history_frames)
+    d = accumulate(diffuse, hist[:, :CHANNELS], conf, params.max_accumulated_frames_diffuse, params.fast_history_frames)
     if specular is None:
         return d, None
     if state.specular is None:
         return d, fresh(specular)
-    sh, sc = hist[:, 9:18], conf
+    sh, sc = hist[:, CHANNELS:2 * CHANNELS], conf
     if params.virtual_motion and frame.camera is not None and state.prev.camera is not None:
         vcoords = virtual_coords(s, frame, state.prev, s.specular_hitdist if s.specular_hitdist is not None
                                  else torch.zeros_like(s.guide.depth), coords)
-        vh, vc = reproject(vcoords, s.guide, state.prev, state.specular.to(cdt), cfg)
-        cam = frame.camera.to_world[:, :3, 3].to(cdt).view(-1, 3, 1, 1)
+        vh, vc = reproject(vcoords, s.guide, state.prev, state.specular.to(dtype), cfg)
+        cam = frame.camera.to_world[:, :3, 3].to(dtype).view(-1, 3, 1, 1)
         v = cam - s.guide.position
         v = v / v.norm(dim=1, keepdim=True).clamp_min(1e-8)
         nov = (v * s.guide.normal).sum(1, keepdim=True)

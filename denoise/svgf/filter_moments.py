@@ -24,7 +24,7 @@ def spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, pa
     * max(0, n.n)^sigma_n, illumination and moments averaged, variance boosted by 4 / h."""
     r = int(params.spatial_variance_radius)
     lum = luminance(illum)
-    v = Views({"z": guide.depth, "n": guide.normal, "hit": guide.hit, "l": lum}, r)
+    v = Views({"depth": guide.depth, "normal": guide.normal, "hit": guide.hit, "luminance": lum}, r)
     pi, pm = Padded(illum, r), Padded(moments, r)
     hp = guide.hit
     num_i, num_m, den = illum.clone(), moments.clone(), torch.ones_like(lum)
@@ -32,9 +32,10 @@ def spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, pa
         for dx in range(-r, r + 1):
             if dx == 0 and dy == 0:
                 continue
-            e = ((lum - v("l", dx, dy)).abs() / params.sigma_l
-                 + depth_exponent(guide.depth, v("z", dx, dy), 3.0, guide.dz, math.hypot(dx, dy)))
-            w = torch.exp(-e) * normal_power(guide.normal, v("n", dx, dy), params.sigma_n) * v("hit", dx, dy) * hp
+            e = ((lum - v("luminance", dx, dy)).abs() / params.sigma_l
+                 + depth_exponent(guide.depth, v("depth", dx, dy), 3.0, guide.dz, math.hypot(dx, dy)))
+            w = (torch.exp(-e) * normal_power(guide.normal, v("normal", dx, dy), params.sigma_n) * v("hit", dx, dy)
+                 * hp)
             num_i = num_i + w * pi.tap(dx, dy)
             num_m = num_m + w * pm.tap(dx, dy)
             den = den + w
@@ -50,15 +51,15 @@ def mean_variance_factor(h: Tensor, params) -> Tensor:
     return torch.maximum(1 / h.clamp_min(1), a / (2 - a))
 
 
-def estimate_variance(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, params, shortcut: bool = True
+def estimate_variance(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, params, branch_free: bool = False
                       ) -> tuple[Tensor, Tensor]:
     """(illumination, variance): temporal variance where h >= variance_history, the spatial estimate below; with
     ``variance_of_mean`` scaled to the variance of the integrated colour (:func:`mean_variance_factor`).
 
-    ``shortcut`` skips the 7x7 pass when no pixel is young (a host-side test; the ONNX export passes False and
-    keeps the result branch-free)."""
+    The 7x7 pass is skipped when no pixel is young (a host-side test), except with ``branch_free`` (the ONNX
+    export), which always runs it and keeps the same result with ``where``."""
     var = temporal_variance(moments)
-    if params.variance_history > 0 and not (shortcut and not bool((h < params.variance_history).any())):
+    if params.variance_history > 0 and (branch_free or bool((h < params.variance_history).any())):
         young = h < params.variance_history
         s_illum, s_var = spatial_estimate(illum, moments, h, guide, params)
         if params.spatial_filters_color:  # Falcor replaces the colour too; the paper estimates only the variance
