@@ -112,6 +112,9 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
             raise ValueError("method onnx needs --model FILE.onnx")
         model = shipped_model(model)
         sess = OnnxStep(model)
+        if sess.kind == "filter" and sess.scale != 1 and abs(sess.scale - seq.meta.scale) > 1e-6:
+            raise ValueError(f"{model}: a filter graph exported with --scale {sess.scale:g}, sequence {seq.path} has "
+                             f"scale {seq.meta.scale:g} (export with --scale 1 to upscale after the graph)")
         if sess.kind == "filter":
             from rtdenoise.denoise.common.upsample import to_output_size
 
@@ -123,7 +126,7 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
                 arrays["fov_x"] = f.camera.fov_x.numpy()
                 arrays["frame_index"] = np.array([f.index], np.int64)  # ReLAX's prepass rotation (others ignore it)
                 y = torch.from_numpy(np.asarray(sess.step(arrays, f.jitter.numpy(), size), dtype=np.float32))
-                return to_output_size(y, size, f.jitter)  # the filter graphs output at input size
+                return to_output_size(y, size, f.jitter)  # a --scale 1 graph outputs at input size: upscale it
 
             return _timed(seq.frames(channels=names, finite_gbuffers=False), filter_step), {
                 "model": str(model), "runtime": "onnxruntime", "onnx_metadata": sess.meta}
