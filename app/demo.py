@@ -17,7 +17,7 @@ from rtdenoise.validate import validate_sequence
 
 from .cli import main as cli_main
 from .resources import CONFIGS
-log = logging.getLogger("rtdenoise.demo")
+log = logging.getLogger("rtdenoise.app.demo")
 
 
 def step(title: str) -> float:

@@ -8,7 +8,8 @@ Nothing is fetched at view time and everything works from ``file://``: Chromium 
 of ``file://`` URLs, so the ONNX graphs, the frame data, the wasm binary and onnxruntime's wasm glue module are
 embedded in classic ``<script src>`` files under ``report_assets/`` (base64 / strings). The page hands the wasm to
 onnxruntime as ``env.wasm.wasmBinary`` and the glue as a ``blob:`` URL in ``env.wasm.wasmPaths.mjs`` (see
-:func:`blob_glue`), one thread, no proxy worker. onnxruntime-web comes from the npm registry at build time (report/package.json + lock, ``npm ci``).
+:func:`blob_glue`), one thread, no proxy worker. onnxruntime-web comes from the npm registry at build time (report/package.json + lock, ``npm ci`` into the cache
+folder).
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import numpy as np
 
 from .resources import REPORT_ASSETS, cache_dir
 
-log = logging.getLogger("rtdenoise.report")
+log = logging.getLogger("rtdenoise.app.report")
 ASSETS = REPORT_ASSETS
 LIVE_SIZE = 64  # live panel crop (W = H), input pixels
 LIVE_FRAMES = 4  # frames of recurrence the page runs (the first one has no history)
