@@ -138,6 +138,48 @@ class CameraCuts:
 
 
 @dataclass(frozen=True)
+class SensorPath:
+    """A camera that starts at a scene's own sensor (``start``: its to_world, row-major 4x4) and moves.
+
+    At frame t the sensor is rotated by ``orbit`` * t degrees about the world ``up`` axis through the pivot (the
+    point ``pivot_distance`` ahead of the start along its view, where the central ray hits), then moved along its
+    rotated view direction by ``dolly`` * pivot_distance * t (towards the pivot when > 0). Being a rigid motion of
+    the start matrix, it keeps the sensor's pitch and roll, and frame 0 is the scene's own view.
+    """
+
+    start: tuple[tuple[float, ...], ...]
+    fov_x: float
+    pivot_distance: float
+    orbit: float = 0.0  # degrees per frame
+    dolly: float = 0.0  # fraction of pivot_distance per frame
+    up: tuple[float, float, float] = (0.0, 1.0, 0.0)
+    near: float = 0.01
+    far: float = 1000.0
+
+    def to_world(self, t: float) -> np.ndarray:
+        m0 = np.array(self.start, dtype=np.float64)
+        pivot = m0[:3, 3] + m0[:3, 2] * self.pivot_distance
+        m = translate(pivot) @ rotate(self.up, self.orbit * t) @ translate(-pivot) @ m0
+        m[:3, 3] += m[:3, 2] * self.dolly * self.pivot_distance * t
+        return m
+
+    def moves(self, frames: int) -> bool:
+        return frames > 1 and (self.orbit != 0 or self.dolly != 0)
+
+
+def orthonormal_camera(m: np.ndarray) -> np.ndarray:
+    """A sensor to_world with its scale removed: z (view) kept, y made orthogonal to it, x = y cross z (Mitsuba's
+    look_at handedness: +x to the viewer's left)."""
+    m = np.asarray(m, dtype=np.float64)
+    z = m[:3, 2] / np.linalg.norm(m[:3, 2])
+    y = m[:3, 1] - z * (m[:3, 1] @ z)
+    y = y / np.linalg.norm(y)
+    out = np.eye(4)
+    out[:3, 0], out[:3, 1], out[:3, 2], out[:3, 3] = np.cross(y, z), y, z, m[:3, 3]
+    return out
+
+
+@dataclass(frozen=True)
 class Motion:
     """Rigid animation applied on top of an object's placement: M(t) = A(t) @ placement.
 

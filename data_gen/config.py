@@ -27,7 +27,8 @@ from .scenes import FAMILIES, XmlScene, make_scene
 
 
 class CameraConfig(Strict):
-    """A camera path (see data_gen/animation.py): static, orbit, dolly or pan, plus optional hand-held shake."""
+    """A camera path (see data_gen/animation.py): static, orbit, dolly or pan, plus optional hand-held shake; or,
+    for an XML scene, ``from_scene: true``: the file's own sensor, moved by ``orbit`` and ``dolly`` (SensorPath)."""
 
     path: Literal["static", "orbit", "dolly", "pan"] = "static"
     origin: tuple[float, float, float] = (0.0, 1.0, 4.0)
@@ -37,6 +38,19 @@ class CameraConfig(Strict):
     speed: float = Field(0.0, description="orbit/pan: degrees per frame; dolly: units per frame")
     shake: float = Field(0.0, ge=0, description="hand-held shake amplitude, degrees")
     shake_seed: int = 0
+    from_scene: bool = Field(False, description="xml: start at the file's sensor (to_world, fov); origin/target/fov_x/path/speed/shake unused")
+    orbit: float = Field(0.0, description="from_scene: degrees per frame about the up axis through the point the sensor looks at")
+    dolly: float = Field(0.0, description="from_scene: fraction of the distance to that point per frame, towards it when > 0")
+
+    @model_validator(mode="after")
+    def _from_scene_alone(self):
+        own = {"path", "origin", "target", "fov_x", "speed", "shake", "shake_seed"} & self.model_fields_set
+        if self.from_scene and own:
+            raise ValueError(f"from_scene takes the sensor's view; {sorted(own)} cannot be set with it")
+        moves = {"orbit", "dolly"} & self.model_fields_set
+        if not self.from_scene and moves:
+            raise ValueError(f"{sorted(moves)} need from_scene: true (the other paths use path/speed)")
+        return self
 
     def build(self) -> CameraPath:
         return CameraPath(self.path, self.origin, self.target, self.up, self.fov_x, self.speed, self.shake, self.shake_seed)
@@ -77,6 +91,8 @@ class SequenceConfig(Strict):
     def _xml_needs_file_and_camera(self):
         if self.family == "xml" and (self.scene_file is None or self.camera is None):
             raise ValueError("family xml needs scene_file and camera")
+        if self.camera is not None and self.camera.from_scene and self.family != "xml":
+            raise ValueError("camera from_scene needs family xml (a file with a sensor)")
         return self
 
     def settings(self) -> RenderSettings:
@@ -84,9 +100,12 @@ class SequenceConfig(Strict):
                               self.reference_split, self.reshade, self.seed, TracerParams(self.max_depth, self.rr_depth))
 
     def job(self) -> SequenceJob:
-        cam = self.camera.build() if self.camera is not None else None
+        cam = self.camera.build() if self.camera is not None and not self.camera.from_scene else None
         if self.family == "xml":
             source = XmlScene(self.scene_file, cam)
+            if self.camera.from_scene:
+                w, h = self.output_size
+                source.camera = source.sensor_path(w / h, self.camera.orbit, self.camera.dolly, self.camera.up)
         else:
             try:
                 source = make_scene(self.family, self.seed, self.params, cam)

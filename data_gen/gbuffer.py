@@ -77,14 +77,38 @@ def _param(params, *names):
     return None
 
 
+# parameter prefixes of BSDFs that wrap others (mi.traverse names nested parameters "<prefix><name>")
+_WRAPPERS = ("brdf_0.", "nested_bsdf.")  # twosided: its front side; mask, bumpmap, normalmap: the wrapped BSDF
+_BLEND = ("bsdf_0.", "bsdf_1.")  # blendbsdf: two BSDFs mixed by "weight"
+_SPECULAR_PARAMS = ("alpha", "alpha_u", "eta", "k")
+
+
+def nested_params(params) -> dict:
+    """The parameters of the BSDF that carries the lobes, with the wrappers' prefixes removed: a twosided's front
+    BSDF, a mask's / bumpmap's / normalmap's nested BSDF, and of a blendbsdf the first nested BSDF with a specular
+    parameter (alpha, eta, k), else its first. Plain BSDFs are returned as they are."""
+    p = {k: params[k] for k in params.keys()}
+    while True:
+        prefix = next((w for w in _WRAPPERS if p and any(k.startswith(w) for k in p)), None)
+        if prefix is None and any(k.startswith(_BLEND[0]) for k in p):
+            inner = [{k[len(b):]: v for k, v in p.items() if k.startswith(b)} for b in _BLEND]
+            spec = [q for q in inner if any(k.split(".")[0] in _SPECULAR_PARAMS for k in q)]
+            p = (spec or inner)[0]
+            continue
+        if prefix is None:
+            return p
+        p = {k[len(prefix):]: v for k, v in p.items() if k.startswith(prefix)}
+
+
 def material_of(bsdf: mi.BSDF) -> Material:
     flags = int(bsdf.flags())
     has_diffuse = bool(flags & int(mi.BSDFFlags.Diffuse))
     has_specular = bool(flags & (int(mi.BSDFFlags.Glossy) | int(mi.BSDFFlags.Delta)))
-    transmissive = bool(flags & (int(mi.BSDFFlags.GlossyTransmission) | int(mi.BSDFFlags.DeltaTransmission)))
+    # a mask's Null lobe passes light straight through (Mitsuba counts it in Delta): transmissive, as glass
+    transmissive = bool(flags & (int(mi.BSDFFlags.GlossyTransmission) | int(mi.BSDFFlags.DeltaTransmission) | int(mi.BSDFFlags.Null)))
     if not has_specular:
         return Material(has_diffuse, False, False, (0.0, 0.0, 0.0), 1.0)
-    p = mi.traverse(bsdf)
+    p = nested_params(mi.traverse(bsdf))
     alpha = _param(p, "alpha.value", "alpha", "alpha_u.value", "alpha_u")
     eta, k = _param(p, "eta.value", "eta"), _param(p, "k.value", "k")
     if eta is None:

@@ -18,7 +18,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .animation import ALWAYS_ON, CameraPath, LightCurve, Motion, rotate, scale, translate
+from .animation import ALWAYS_ON, CameraPath, LightCurve, Motion, SensorPath, orthonormal_camera, rotate, scale, translate
 
 
 @dataclass
@@ -103,9 +103,10 @@ def sensor_dict(to_world: np.ndarray, fov_x: float, film: tuple[int, int], near:
 
 
 class XmlScene:
-    """A user scene file: static geometry and lights from the XML, the camera path from the config."""
+    """A user scene file: static geometry and lights from the XML; the camera path from the config, or built from
+    the file's own sensor (:meth:`sensor_path`)."""
 
-    def __init__(self, path: str | Path, camera: CameraPath):
+    def __init__(self, path: str | Path, camera: CameraPath | SensorPath | None = None):
         import mitsuba as mi
 
         self.path = Path(path)
@@ -115,6 +116,32 @@ class XmlScene:
         self.camera = camera
         self._scene = mi.load_file(str(self.path), optimize=False)
         self.params = {"file": str(self.path)}
+
+    def sensor_path(self, aspect: float, orbit: float = 0.0, dolly: float = 0.0,
+                    up: tuple[float, float, float] = (0.0, 1.0, 0.0)) -> SensorPath:
+        """The camera of the file's first sensor, moving by ``orbit`` / ``dolly`` (see SensorPath).
+
+        to_world without its scale; the field of view cropped to the output aspect W/H ``aspect``: the centre of
+        the sensor's own frame, never wider than it (a 16:9 sensor rendered square keeps its vertical field); its
+        clip planes; the pivot where the central ray first hits (1 unit ahead where it escapes).
+        """
+        import mitsuba as mi
+
+        sensors = self._scene.sensors()
+        if not sensors:
+            raise ValueError(f"{self.path}: camera from_scene needs a sensor in the file")
+        sensor = sensors[0]
+        p = mi.traverse(sensor)
+        m = orthonormal_camera(np.array(sensor.world_transform().matrix, dtype=np.float64).reshape(4, 4))
+        fov_x = float(np.array(p["x_fov"]).reshape(-1)[0])
+        w, h = (int(v) for v in sensor.film().size())
+        if aspect < w / h:
+            fov_x = float(np.degrees(2 * np.arctan(np.tan(np.radians(fov_x) / 2) * aspect / (w / h))))
+        near, far = (float(np.array(p[k]).reshape(-1)[0]) for k in ("near_clip", "far_clip"))
+        ray = mi.Ray3f(mi.Point3f(*(float(v) for v in m[:3, 3])), mi.Vector3f(*(float(v) for v in m[:3, 2])))
+        hit = float(np.array(self._scene.ray_intersect(ray).t).reshape(-1)[0])
+        pivot = hit if np.isfinite(hit) else 1.0
+        return SensorPath(tuple(tuple(float(v) for v in row) for row in m), fov_x, pivot, orbit, dolly, up, near, far)
 
     def object_names(self) -> list[str]:
         return [s.id() or f"shape{i}" for i, s in enumerate(self._scene.shapes())]
