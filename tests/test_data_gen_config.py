@@ -59,6 +59,8 @@ def test_every_shipped_config_loads():
                                        "small_lights", "disocclusion", "light_switch"}
     for p in paths:
         for s in load_config(p).sequences:
+            if s.family == "xml" and not (REPO / s.scene_file).is_file():
+                continue  # a real scene (docs/DATA.md): data, not in the repository; its config entry parsed above
             s.job()  # builds the scene: family params are checked here
 
 
