@@ -6,7 +6,7 @@ with every edit listed here (and in docs/DATA.md), so that Mitsuba 3 loads them 
 SRC_DIR/<name>/ holds a scene as Bitterli distributes it (https://benedikt-bitterli.me/resources/, "Mitsuba"
 download, unpacked: scene.xml, models/, textures/, LICENSE.txt). DST_DIR/<name>/scene.xml is the prepared file;
 every mesh and texture it names is hard-linked (or copied) next to it, so DST_DIR/<name> is self-contained.
-Nothing is downloaded. Scenes of SRC_DIR not in ``RECIPES`` are skipped.
+Nothing is downloaded. Scenes of SRC_DIR not in ``RECIPES`` are skipped; a new scene is one more Recipe.
 
 Edits of every scene (Mitsuba 3 rejects the properties, or they are ours to choose):
 - film: drop properties Mitsuba 3's ``hdrfilm`` does not know (``banner``, ``high_quality_edges``, ``attachLog``).
@@ -55,8 +55,6 @@ RECIPES: dict[str, Recipe] = {
     "classroom": Recipe("Japanese Classroom", "NovaZeeke", "CC-BY 3.0",
                         absent_envmaps={"textures/spaichingen_hill_2k.exr": (5.0, 5.0, 5.0)}),
     "glass-of-water": Recipe("Glass of Water", "aXel", "CC0"),
-    "coffee": Recipe("Coffee Maker", "cekuhnen", "CC-BY 3.0"),
-    "spaceship": Recipe("4060.b Spaceship", "thecali", "CC-BY 3.0"),
     "lamp": Recipe("Little Lamp", "UP3D", "CC0"),
 }
 
@@ -107,12 +105,14 @@ def prepare_tree(root: ET.Element, src: Path, recipe: Recipe) -> tuple[list[str]
 
 def _link_or_copy(a: Path, b: Path) -> None:
     b.parent.mkdir(parents=True, exist_ok=True)
-    if b.exists():
-        b.unlink()
+    if b.exists() and os.path.samefile(a, b):
+        return  # prepared before: leave the link (a renderer may be reading it)
+    tmp = b.with_name(b.name + ".tmp")
     try:
-        os.link(a, b)
+        os.link(a, tmp)
     except OSError:
-        shutil.copyfile(a, b)
+        shutil.copyfile(a, tmp)
+    os.replace(tmp, b)
 
 
 def prepare_scene(src: Path, dst: Path, recipe: Recipe) -> list[str]:
@@ -125,8 +125,10 @@ def prepare_scene(src: Path, dst: Path, recipe: Recipe) -> list[str]:
         _link_or_copy(src / name, dst / name)
     if (src / "LICENSE.txt").is_file():
         _link_or_copy(src / "LICENSE.txt", dst / "LICENSE.txt")
-    header = ET.Comment(" prepared by rtdenoise.data_gen.prepare_scenes from scene.xml; edits:\n     "
+    header = ET.Comment(f" '{recipe.title}' by {recipe.author} ({recipe.licence}), from Benedikt Bitterli's rendering "
+                        "resources; prepared by rtdenoise.data_gen.prepare_scenes from scene.xml; edits:\n     "
                         + ("\n     ".join(edits) if edits else "none") + " ")
+    header.tail = "\n"
     tree.getroot().insert(0, header)
     tmp = dst / "scene.xml.tmp"
     tree.write(tmp, encoding="utf-8", xml_declaration=True)

@@ -3,7 +3,7 @@
 # never committed; see docs/DATA.md "Real scenes"), each at scale 1 and 2 (the two share one reference render). The
 # camera starts at each scene's own sensor and orbits 0.5 degrees per frame about the point it looks at while it
 # dollies 1% of that distance per frame towards it (0.5-1 input pixels per frame). 16 frames at 128x128 output,
-# 1 spp, 512-spp references, reshade for A-SVGF. Estimated ~1 h on 2 free cores, 1.5-2 h on 2 busy shared ones
+# 1 spp, 512-spp references, reshade for A-SVGF. Estimated 45-60 min on 2 free cores, 1-2 h on 2 busy shared ones
 # (docs/DATA.md); run from the repository root; --shard i/n to spread it.
 defaults:
   family: xml
