@@ -83,21 +83,21 @@ _BLEND = ("bsdf_0.", "bsdf_1.")  # blendbsdf: two BSDFs mixed by "weight"
 _SPECULAR_PARAMS = ("alpha", "alpha_u", "eta", "k")
 
 
-def nested_params(params) -> dict:
-    """The parameters of the BSDF that carries the lobes, with the wrappers' prefixes removed: a twosided's front
-    BSDF, a mask's / bumpmap's / normalmap's nested BSDF, and of a blendbsdf the first nested BSDF with a specular
-    parameter (alpha, eta, k), else its first. Plain BSDFs are returned as they are."""
-    p = {k: params[k] for k in params.keys()}
+def nested_prefix(keys) -> str:
+    """The ``mi.traverse`` name prefix of the BSDF that carries the lobes: a twosided's front BSDF ("brdf_0."), a
+    mask's / bumpmap's / normalmap's nested BSDF ("nested_bsdf."), of a blendbsdf the first nested BSDF with a
+    specular parameter (alpha, eta, k), else its first; nested wrappers chain ("nested_bsdf.brdf_0."). "" for a
+    plain BSDF."""
+    keys, prefix = list(keys), ""
     while True:
-        prefix = next((w for w in _WRAPPERS if p and any(k.startswith(w) for k in p)), None)
-        if prefix is None and any(k.startswith(_BLEND[0]) for k in p):
-            inner = [{k[len(b):]: v for k, v in p.items() if k.startswith(b)} for b in _BLEND]
-            spec = [q for q in inner if any(k.split(".")[0] in _SPECULAR_PARAMS for k in q)]
-            p = (spec or inner)[0]
-            continue
-        if prefix is None:
-            return p
-        p = {k[len(prefix):]: v for k, v in p.items() if k.startswith(prefix)}
+        rest = [k[len(prefix):] for k in keys if k.startswith(prefix)]
+        wrapper = next((w for w in _WRAPPERS if any(k.startswith(w) for k in rest)), None)
+        if wrapper is None and any(k.startswith(_BLEND[0]) for k in rest):
+            spec = [b for b in _BLEND if any(k.startswith(b) and set(k[len(b):].split(".")) & set(_SPECULAR_PARAMS) for k in rest)]
+            wrapper = (spec or list(_BLEND))[0]
+        if wrapper is None:
+            return prefix
+        prefix += wrapper
 
 
 def material_of(bsdf: mi.BSDF) -> Material:
@@ -108,7 +108,9 @@ def material_of(bsdf: mi.BSDF) -> Material:
     transmissive = bool(flags & (int(mi.BSDFFlags.GlossyTransmission) | int(mi.BSDFFlags.DeltaTransmission) | int(mi.BSDFFlags.Null)))
     if not has_specular:
         return Material(has_diffuse, False, False, (0.0, 0.0, 0.0), 1.0)
-    p = nested_params(mi.traverse(bsdf))
+    params = mi.traverse(bsdf)
+    prefix = nested_prefix(params.keys())
+    p = {k[len(prefix):]: params[k] for k in params.keys() if k.startswith(prefix)}
     alpha = _param(p, "alpha.value", "alpha", "alpha_u.value", "alpha_u")
     eta, k = _param(p, "eta.value", "eta"), _param(p, "k.value", "k")
     if eta is None:
@@ -123,14 +125,14 @@ def material_of(bsdf: mi.BSDF) -> Material:
         f0 = f0 * refl
     f0 = np.broadcast_to(f0, (3,))
     roughness = float(np.sqrt(alpha[0])) if alpha is not None else 0.0
-    texture = None if alpha is not None else _alpha_texture(p)
+    texture = None if alpha is not None else _alpha_texture(params, prefix)
     return Material(has_diffuse, True, transmissive, tuple(float(v) for v in f0), roughness, texture)
 
 
-def _alpha_texture(params) -> object:
-    """The texture behind a non-uniform ``alpha`` (or ``alpha_u``): the node owning its ``alpha.*`` parameters
-    (mi.traverse records each parameter's owner), or None when the BSDF has no such parameter."""
-    for prefix in ("alpha.", "alpha_u."):
+def _alpha_texture(params, nested: str = "") -> object:
+    """The texture behind a non-uniform ``alpha`` (or ``alpha_u``) of the BSDF at name prefix ``nested``: the node
+    owning its ``alpha.*`` parameters (mi.traverse records each parameter's owner), or None when it has none."""
+    for prefix in (nested + "alpha.", nested + "alpha_u."):
         for key in params.keys():
             if key.startswith(prefix):
                 node = params.properties[key][2]

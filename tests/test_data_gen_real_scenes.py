@@ -158,6 +158,21 @@ def test_materials_are_read_through_twosided_mask_and_blend(prepared):
     assert m["varnished"].roughness == pytest.approx(0.5) and m["varnished"].has_diffuse  # the blend's conductor
 
 
+def test_textured_roughness_is_found_behind_a_twosided(tmp_path):
+    """A bitmap alpha on a roughconductor wrapped in twosided: the per-pixel roughness texture is the wrapped one."""
+    init_mitsuba()
+    import mitsuba as mi
+
+    from rtdenoise.data_gen.gbuffer import material_of
+
+    mi.Bitmap(np.array([[0.04, 0.36]], np.float32)).write(str(tmp_path / "alpha.exr"))
+    bsdf = mi.load_dict({"type": "twosided", "bsdf": {"type": "roughconductor", "material": "Au",
+                                                      "alpha": {"type": "bitmap", "filename": str(tmp_path / "alpha.exr")}}})
+    m = material_of(bsdf)
+    assert m.roughness_texture is not None and isinstance(m.roughness_texture, mi.Texture)
+    assert m.f0[0] > 0.5  # gold's F0, read through the twosided
+
+
 def test_camera_from_the_sensor_starts_at_its_view_and_crops_its_frame(prepared):
     from rtdenoise.camera import look_at
     from rtdenoise.data_gen.scenes import XmlScene
