@@ -107,6 +107,9 @@ class XmlScene:
     the file's own sensor (:meth:`sensor_path`)."""
 
     def __init__(self, path: str | Path, camera: CameraPath | SensorPath | None = None):
+        from .mitsuba_env import init_mitsuba
+
+        init_mitsuba()  # loading a file needs a variant: keep the one set, else llvm_ad_rgb / scalar_rgb
         import mitsuba as mi
 
         self.path = Path(path)
