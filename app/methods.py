@@ -25,23 +25,23 @@ import torch
 import torch.nn.functional as F
 from tqdm import tqdm
 
+from rtdenoise.denoise import METHODS as CLASSICAL
 from rtdenoise.output import OutputWriter
 from rtdenoise.sequence import Sequence
 
+from .resources import CHECKPOINTS, shipped_model
+
 log = logging.getLogger("rtdenoise.app.methods")
-ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_MODELS = ROOT / "models" / "checkpoints"
-CLASSICAL = ("bilateral", "svgf", "asvgf", "relax")
 OIDN = ("oidn-fast", "oidn-balanced", "oidn-high")
 METHODS = ("noisy",) + CLASSICAL + ("neural", "onnx") + OIDN
 
 
 def default_model_path(scale: float) -> Path:
-    return DEFAULT_MODELS / f"default_x{scale:g}.pt"
+    return CHECKPOINTS / f"default_x{scale:g}.pt"
 
 
 def available_default_scales() -> list[str]:
-    return sorted(p.stem.removeprefix("default_x") for p in DEFAULT_MODELS.glob("default_x*.pt"))
+    return sorted(p.stem.removeprefix("default_x") for p in CHECKPOINTS.glob("default_x*.pt"))
 
 
 def _timed(frames, fn) -> Iterator[tuple[int, torch.Tensor, float]]:

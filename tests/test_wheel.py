@@ -100,3 +100,10 @@ def test_installed_neural_default_denoises_outside_the_source_tree(venv, tmp_pat
     assert noisy.returncode == 0
     assert _run(venv, tmp_path, "eval", "noisy", "--reference", conformance_dir / "room_x1").returncode == 0
     assert psnr > json.loads((tmp_path / "noisy" / "metrics.json").read_text())["mean"]["psnr"] + 3.0
+
+
+def test_installed_onnx_model_named_by_its_shipped_file_name(venv, tmp_path, conformance_dir):
+    r = _run(venv, tmp_path, "denoise", conformance_dir / "room_x1", "--model", "default_x1.onnx", "--out", "onnx")
+    assert r.returncode == 0, r.stderr[-3000:]
+    run = json.loads((tmp_path / "onnx" / "run.json").read_text())
+    assert run["method"] == "onnx" and run["model"].startswith(str(venv)), run["model"]
