@@ -79,10 +79,13 @@ def _applies(spec: MethodSpec, seq: Sequence) -> bool:
 
 def macs_of(spec: MethodSpec, seq: Sequence) -> float | None:
     if spec.method == "neural":
+        from rtdenoise.models.affinity import AffinityDenoiser, macs_per_output_pixel as affinity_macs
         from rtdenoise.models.infer import load_model
         from rtdenoise.models.network import macs_per_output_pixel
 
         m = load_model(shipped_model(spec.model) if spec.model else default_model_path(seq.meta.scale))
+        if isinstance(m, AffinityDenoiser):
+            return affinity_macs(m, tuple(seq.meta.input_size), seq.meta.scale)["total"]
         return macs_per_output_pixel(m, tuple(seq.meta.input_size))
     return OIDN_MACS.get(spec.method)
 

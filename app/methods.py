@@ -28,6 +28,8 @@ from tqdm import tqdm
 from rtdenoise.output import OutputWriter
 from rtdenoise.sequence import Sequence
 
+from .resources import shipped_model
+
 log = logging.getLogger("rtdenoise.app.methods")
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_MODELS = ROOT / "models" / "checkpoints"

@@ -10,7 +10,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("checkpoint", nargs="?", type=Path, help="trained network: model.pt or a training checkpoint")
     p.add_argument("--method", choices=["svgf", "asvgf", "relax"], help="export a classical filter step instead")
     p.add_argument("--scale", type=int, default=1,
-                   help="classical: output size = scale x input size, remodulated there (default 1)")
+                   help="classical and the affinity network: output size = scale x input size, remodulated "
+                        "there (default 1)")
     p.add_argument("--params", type=Path, help="classical filter params YAML (default: shipped defaults)")
     p.add_argument("--bake-params", action="store_true", help="classical: bake params as constants instead of graph inputs")
     p.add_argument("--out", type=Path, required=True, help="output .onnx file")
@@ -33,11 +34,18 @@ def run(args: argparse.Namespace) -> int:
 
         from rtdenoise.models.infer import load_model
 
+        from rtdenoise.models.affinity import AffinityDenoiser
+
+        from .onnx_affinity import export_affinity
         from .onnx_network import export_network
 
         model = load_model(args.checkpoint)
         blob = torch.load(args.checkpoint, map_location="cpu", weights_only=False)
         train_cfg = (blob.get("meta") or {}).get("config") or blob.get("config")
-        path = export_network(model, args.out, opset=args.opset, fp16=args.fp16, train_config=train_cfg)
+        if isinstance(model, AffinityDenoiser):  # serves every scale: one graph per --scale
+            path = export_affinity(model, args.out, scale=args.scale, opset=args.opset, fp16=args.fp16,
+                                   train_config=train_cfg)
+        else:
+            path = export_network(model, args.out, opset=args.opset, fp16=args.fp16, train_config=train_cfg)
     print(f"exported {path} ({path.stat().st_size / 1024:.0f} KiB)")
     return 0

@@ -25,7 +25,8 @@ _NP = {"tensor(float)": np.float32, "tensor(float16)": np.float16, "tensor(doubl
 class OnnxStep:
     """One exported frame step: ``step(frame_arrays, jitter, out_size)`` -> output (B, 3, Ho, Wo), carrying state.
 
-    Networks (metadata ``kind: network``) output at ``out_size``. Classical filters (``kind: filter``) output at
+    Networks (metadata ``kind: network``) output at ``out_size``; the affinity network (``kind: affinity``) at its
+    graph's scale x the input size, with a filter's state layout. Classical filters (``kind: filter``) output at
     the input size; their ``frame_arrays`` also hold ``camera_to_world`` (B, 4, 4) and ``fov_x`` (B,) (ReLAX also
     ``frame_index`` (B,) int64; without it the number of steps taken so far is fed), missing optional buffers
     (metadata ``optional_inputs``: emission, motion, ...) are fed as zeros, and :meth:`set_params` changes the
@@ -85,7 +86,7 @@ class OnnxStep:
                       for n, spec in self.layout.items()}
 
     def step(self, frame: dict[str, np.ndarray], jitter: np.ndarray, out_size: tuple[int, int]) -> np.ndarray:
-        if self.kind == "filter":
+        if self.kind in ("filter", "affinity"):  # the affinity network's state is declared as a filter's
             return self._step_filter(frame, jitter)
         if self.state is None or self.state["prev_illum"].shape[-2:] != (out_size[1], out_size[0]):
             self.reset(jitter.shape[0], out_size)

@@ -37,3 +37,38 @@ class ModelConfig(BaseModel):
         bad = [i for i in self.inputs if i not in MODEL_INPUTS]
         if bad:
             raise ValueError(f"model.inputs: unknown {bad}; choose from {list(MODEL_INPUTS)}")
+
+
+class AffinityConfig(BaseModel):
+    """The affinity filter network (models/affinity.py): a small U-Net drives the project's reprojection, a
+    temporal blend and a-trous levels of feature-affinity taps. One model serves every scale: it denoises at input
+    size and the filters' remodulation brings it to the output size, so it has no ``scale``."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    arch: Literal["affinity"] = Field("affinity", description="selects this model class (the U-Net/KPN has none)")
+    width: int = Field(16, ge=4, le=64, description="U-Net channels at input size (2x at half size); MAC/px grows "
+                       "with its square (16: ~20k MAC/px with the taps, docs/MODELS.md)")
+    levels: int = Field(5, ge=1, le=6, description="a-trous levels (steps 1, 2, 4, ...): filter radius 2^(levels+1)")
+    taps: Literal[3, 5] = Field(5, description="taps per axis of a level (5: B3 spline as SVGF, 3: 3x3 gaussian)")
+    feature_dims: int = Field(8, ge=5, le=16, description="feature dimensions per a-trous level (the first 5 start "
+                              "as the guide: normal, depth, log luminance)")
+    alpha_min: float = Field(0.05, gt=0.0, le=1.0, description="the untrained temporal blend max(1/h, alpha_min) "
+                             "(SVGF's schedule; the network scales it per pixel)")
+    max_history: int = Field(32, ge=1, le=1024, description="history length cap")
+    feedback: Literal["output", "temporal"] = Field("temporal", description="what the history keeps: the filtered "
+                                                    "output (the paper's recursive filter) or the temporal blend "
+                                                    "before the a-trous levels (SVGF's feedback_level -1)")
+    # the remodulation (denoise/common/modulation.py): same meaning and defaults as the filters' settings
+    supersample_factors: bool = Field(True, description="remodulate with albedo/emission accumulated over frames")
+    factors_at_output: bool = Field(True, description="upscaling: accumulate those factors at output size (TAAU)")
+    factor_alpha: float = Field(0.1, ge=0.01, le=1.0, description="minimum blend weight of the factors' history")
+    factor_box_sigma: float = Field(1.0, ge=0.0, le=15.0, description="the factors' history clamp box, in std")
+    albedo_eps: float = Field(1e-3, gt=0.0, description="demodulation floor max(albedo, eps)")
+    max_radiance: float = Field(65504.0, gt=1.0, description="input radiance ceiling (fireflies, +Inf)")
+
+
+def model_config_of(blob: dict) -> ModelConfig | AffinityConfig:
+    """The model config stored in a model file or checkpoint: an ``arch: affinity`` entry is an
+    :class:`AffinityConfig`, anything else (today's files have no ``arch``) a :class:`ModelConfig`."""
+    return AffinityConfig.model_validate(blob) if blob.get("arch") == "affinity" else ModelConfig.model_validate(blob)

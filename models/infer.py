@@ -9,26 +9,39 @@ import torch
 
 from rtdenoise.sequence import Sequence
 
-from .config import ModelConfig
+from .affinity import CHANNELS as AFFINITY_CHANNELS, AffinityDenoiser
+from .config import AffinityConfig, ModelConfig, model_config_of
 from .network import RecurrentDenoiser
 
 MODEL_FORMAT = "rtdenoise-model"
 
 
-def model_channels(cfg: ModelConfig) -> list[str]:
+def build_model(cfg: ModelConfig | AffinityConfig) -> RecurrentDenoiser | AffinityDenoiser:
+    """The network a model config describes (``arch: affinity``: the affinity filter network)."""
+    return AffinityDenoiser(cfg) if isinstance(cfg, AffinityConfig) else RecurrentDenoiser(cfg)
+
+
+def serves_scale(cfg: ModelConfig | AffinityConfig, scale: float) -> bool:
+    """Whether a model runs at this output / input scale (the affinity network: every scale)."""
+    return isinstance(cfg, AffinityConfig) or abs(scale - cfg.scale) <= 1e-6
+
+
+def model_channels(cfg: ModelConfig | AffinityConfig) -> list[str]:
     """The input channels a model reads (only these are loaded)."""
+    if isinstance(cfg, AffinityConfig):
+        return list(AFFINITY_CHANNELS)
     base = ["color", "albedo", "emission", "depth", "motion"]
     return list(dict.fromkeys(base + [i for i in cfg.inputs if i != "jitter"]))
 
 
-def save_model(path: Path, model: RecurrentDenoiser, meta: dict | None = None) -> None:
+def save_model(path: Path, model: RecurrentDenoiser | AffinityDenoiser, meta: dict | None = None) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     torch.save({"format": MODEL_FORMAT, "version": 1, "model_config": model.cfg.model_dump(mode="json"),
                 "state_dict": model.state_dict(), "meta": meta or {}}, path)
 
 
-def load_model(path: str | Path, map_location: str = "cpu") -> RecurrentDenoiser:
+def load_model(path: str | Path, map_location: str = "cpu") -> RecurrentDenoiser | AffinityDenoiser:
     """Load a model file (``model.pt``) or a training checkpoint."""
     from rtdenoise.errors import FormatError
 
@@ -37,23 +50,23 @@ def load_model(path: str | Path, map_location: str = "cpu") -> RecurrentDenoiser
         raise FileNotFoundError(f"{path}: no such model file")
     blob = torch.load(path, map_location=map_location, weights_only=False)
     if blob.get("format") == MODEL_FORMAT:
-        cfg, sd = ModelConfig.model_validate(blob["model_config"]), blob["state_dict"]
+        cfg, sd = model_config_of(blob["model_config"]), blob["state_dict"]
     elif "model" in blob and "config" in blob:  # a training checkpoint
-        cfg, sd = ModelConfig.model_validate(blob["config"]["model"]), blob["model"]
+        cfg, sd = model_config_of(blob["config"]["model"]), blob["model"]
     else:
         raise FormatError(f"{path}: neither an rtdenoise model file nor a training checkpoint")
-    m = RecurrentDenoiser(cfg)
+    m = build_model(cfg)
     m.load_state_dict(sd)
     return m.eval()
 
 
 @torch.no_grad()
-def run_sequence(model: RecurrentDenoiser, seq: Sequence, device: str | torch.device = "cpu") -> Iterator[torch.Tensor]:
+def run_sequence(model: RecurrentDenoiser | AffinityDenoiser, seq: Sequence, device: str | torch.device = "cpu") -> Iterator[torch.Tensor]:
     """Yield the output (1, 3, Ho, Wo) of every frame, carrying the recurrent state."""
     missing = [c for c in model_channels(model.cfg) if not seq.has(c)]
     if missing:
         raise ValueError(f"{seq.path}: the model needs channels {missing}")
-    if abs(seq.meta.scale - model.cfg.scale) > 1e-6:
+    if not serves_scale(model.cfg, seq.meta.scale):
         raise ValueError(f"{seq.path}: sequence scale {seq.meta.scale}, model scale {model.cfg.scale}")
     state = None
     for f in seq.frames(channels=model_channels(model.cfg)):

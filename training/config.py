@@ -4,14 +4,14 @@ every option has one name and a default; the resolved config is saved with each 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal, Union
 
-from pydantic import Field
+from pydantic import Discriminator, Field, Tag
 
 from rtdenoise import config as core_config
 from rtdenoise.config import Strict, dump_config  # noqa: F401  (dump_config: the training stage's writer)
 from rtdenoise.data_gen.missing import RenderSpec
-from rtdenoise.models.config import ModelConfig
+from rtdenoise.models.config import AffinityConfig, ModelConfig
 
 from .losses import LossConfig
 
@@ -56,8 +56,17 @@ class RunConfig(Strict):
                                    "(checkpointed; continue with --resume): time-sliced training")
 
 
+def _arch(v) -> str:
+    return (v.get("arch") if isinstance(v, dict) else getattr(v, "arch", None)) or "unet"
+
+
+# ``model:`` is the U-Net/KPN (no ``arch`` key, today's configs) or, with ``arch: affinity``, the affinity network
+AnyModelConfig = Annotated[Union[Annotated[ModelConfig, Tag("unet")], Annotated[AffinityConfig, Tag("affinity")]],
+                           Discriminator(_arch)]
+
+
 class TrainConfig(Strict):
-    model: ModelConfig = Field(default_factory=ModelConfig)
+    model: AnyModelConfig = Field(default_factory=ModelConfig)
     data: DataConfig
     loss: LossConfig = Field(default_factory=LossConfig)
     optim: OptimConfig = Field(default_factory=OptimConfig)

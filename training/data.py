@@ -103,17 +103,23 @@ class ClipDataset(Dataset):
         crop: output-size crop (square) or None for whole frames.
         augment: flips, rotations (square crops only), exposure 2^U(-exposure, exposure).
         seed: sampling seed.
+        batch: with ``mixed_scales`` (a model that serves every scale) the sequences may have several scales;
+            each batch of ``batch`` consecutive samples then draws one scale (its crops stack), each sample its
+            own sequence of that scale. ``scale`` is then None.
     """
 
     def __init__(self, sequences: list[Path], channels: list[str], clip_frames: int, crop: int | None = None,
-                 augment: bool = True, exposure: float = 1.0, seed: int = 0, warmup: int = 0):
+                 augment: bool = True, exposure: float = 1.0, seed: int = 0, warmup: int = 0,
+                 mixed_scales: bool = False, batch: int = 1):
         self.seqs = [Sequence(p) for p in sequences]
         if not self.seqs:
             raise ValueError("no training sequences")
-        scales = {s.meta.scale for s in self.seqs}
-        if len(scales) != 1:
-            raise ValueError(f"training sequences mix scales {sorted(scales)}; train one scale per run")
-        self.scale = scales.pop()
+        scales = sorted({s.meta.scale for s in self.seqs})
+        if len(scales) != 1 and not mixed_scales:
+            raise ValueError(f"training sequences mix scales {scales}; train one scale per run")
+        self.scale = scales[0] if len(scales) == 1 else None
+        self.by_scale = [[i for i, s in enumerate(self.seqs) if s.meta.scale == sc] for sc in scales]
+        self.batch = batch
         self.channels = list(dict.fromkeys(channels))
         self.length = clip_frames + warmup
         for s in self.seqs:
@@ -122,7 +128,6 @@ class ClipDataset(Dataset):
             missing = [c for c in self.channels if not s.has(c)]
             if missing:
                 raise ValueError(f"{s.path}: lacks channels {missing} the model needs")
-        self.k = crop_step(self.scale)
         self.crop = crop
         self.augment = augment
         self.exposure = exposure
@@ -144,20 +149,26 @@ class ClipDataset(Dataset):
     def __getitem__(self, n: int) -> dict:
         g = np.random.default_rng([self.seed, int(n)])
         si = int(g.integers(len(self.seqs)))
+        if len(self.by_scale) > 1:  # one scale per batch (drawn from the batch number), a sequence per sample
+            group = self.by_scale[int(np.random.default_rng([self.seed, int(n) // self.batch, 1]).integers(
+                len(self.by_scale)))]
+            si = group[int(g.integers(len(group)))]
         s = self.seqs[si]
+        scale = s.meta.scale
+        k = crop_step(scale)
         start = int(g.integers(len(s) - self.length + 1))
         w, h = s.meta.input_size
         if self.crop:
-            cin = max(self.k, int(round(self.crop / self.scale / self.k)) * self.k)
-            cin = min(cin, (w // self.k) * self.k, (h // self.k) * self.k)
-            x0 = int(g.integers((w - cin) // self.k + 1)) * self.k
-            y0 = int(g.integers((h - cin) // self.k + 1)) * self.k
+            cin = max(k, int(round(self.crop / scale / k)) * k)
+            cin = min(cin, (w // k) * k, (h // k) * k)
+            x0 = int(g.integers((w - cin) // k + 1)) * k
+            y0 = int(g.integers((h - cin) // k + 1)) * k
             cw = ch = cin
         else:
             x0 = y0 = 0
             cw, ch = w, h
-        ox, oy = round(x0 * self.scale), round(y0 * self.scale)
-        ow, oh = round(cw * self.scale), round(ch * self.scale)
+        ox, oy = round(x0 * scale), round(y0 * scale)
+        ow, oh = round(cw * scale), round(ch * scale)
         flip = bool(g.integers(2)) if self.augment else False
         rot = int(g.integers(4)) if (self.augment and cw == ch) else 0
         gain = float(2.0 ** g.uniform(-self.exposure, self.exposure)) if self.augment else 1.0

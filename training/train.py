@@ -14,8 +14,9 @@ from torch.utils.data import DataLoader
 
 from rtdenoise.errors import TrainingCollapsed
 from rtdenoise.evaluate import evaluate_frames
-from rtdenoise.models.infer import model_channels, run_sequence, save_model
-from rtdenoise.models.config import ModelConfig
+from rtdenoise.models import affinity
+from rtdenoise.models.infer import build_model, model_channels, run_sequence, save_model
+from rtdenoise.models.config import AffinityConfig, ModelConfig
 from rtdenoise.models.encoding import feature_channels
 from rtdenoise.models.network import RecurrentDenoiser, count_parameters, macs_per_output_pixel
 from rtdenoise.models.warp import motion_at_output, warp_previous_output
@@ -53,7 +54,7 @@ def clip_loss(model, clip: Clip, loss_fn: DenoiseLoss, warmup: int) -> tuple[tor
         for t in range(warmup):
             _, state = model(clip.frame(t), state, (wo, ho))
     state = state.detach() if state is not None else None
-    scale = _scale(model)
+    scale = _scale(model, wo / clip.inputs["color"].shape[-1])
     total, terms, prev = 0.0, {}, None
     k = clip.reference.shape[1] - warmup
     for t in range(warmup, warmup + k):
@@ -80,13 +81,14 @@ def frame_loss(loss_fn: DenoiseLoss, out: torch.Tensor, ref: torch.Tensor, frame
     return loss_fn(out, ref, out_prev_w, ref_prev_w, onscreen)
 
 
-def _scale(model) -> float:
+def _scale(model, clip_scale: float) -> float:
+    """The model's scale; a model that serves every scale (no ``cfg.scale``) takes the clip's."""
     m = model.module if isinstance(model, DistributedDataParallel) else model
-    return m.cfg.scale
+    return getattr(m.cfg, "scale", clip_scale)
 
 
 @torch.no_grad()
-def validate(model: RecurrentDenoiser, sequences: list[Path], with_flip: bool = False) -> dict[str, dict]:
+def validate(model: RecurrentDenoiser | affinity.AffinityDenoiser, sequences: list[Path], with_flip: bool = False) -> dict[str, dict]:
     model.eval()
     res = {}
     for p in sequences:
@@ -104,13 +106,16 @@ def ensure_data(cfg) -> None:
     render_missing(cfg.data.renders, list(cfg.data.train) + list(cfg.data.val))
 
 
-def init_state(init: RecurrentDenoiser, target: ModelConfig, where) -> dict:
+def init_state(init: RecurrentDenoiser | affinity.AffinityDenoiser, target: ModelConfig | AffinityConfig,
+               where) -> dict:
     """The init model's weights for a model of config ``target``: the same config, or the same with inputs appended
     at the end of ``model.inputs`` (fine-tuning with a new input). New input channels of the first convolution get
     zero weights, so the expanded network starts out computing exactly what the init model computes."""
     sd = dict(init.state_dict())
     if init.cfg == target:
         return sd
+    if isinstance(target, AffinityConfig) or isinstance(init.cfg, AffinityConfig):
+        raise ValueError(f"run.init {where}: its model config {init.cfg} differs from model: {target}")
     old, new = init.cfg.inputs, target.inputs
     if init.cfg.model_copy(update={"inputs": new}) != target or new[:len(old)] != old:
         raise ValueError(f"run.init {where}: its model config {init.cfg} differs from model: {target} (only inputs "
@@ -136,15 +141,17 @@ def train(cfg: TrainConfig, resume: bool = False) -> dict:
         out.mkdir(parents=True, exist_ok=True)
         (out / "config.yaml").write_text(dump_config(cfg))
     torch.manual_seed(cfg.run.seed)
-    model = RecurrentDenoiser(cfg.model).to(d.device)
+    model = build_model(cfg.model).to(d.device)
     if cfg.run.init is not None:
         from rtdenoise.models.infer import load_model
 
         init = load_model(cfg.run.init)
         model.load_state_dict(init_state(init, cfg.model, cfg.run.init))
+    every_scale = isinstance(cfg.model, AffinityConfig)
     ds = ClipDataset(cfg.data.train, model_channels(cfg.model), cfg.data.clip_frames, cfg.data.crop,
-                     cfg.data.augment, cfg.data.exposure, cfg.run.seed, cfg.data.warmup_frames)
-    if abs(ds.scale - cfg.model.scale) > 1e-6:
+                     cfg.data.augment, cfg.data.exposure, cfg.run.seed, cfg.data.warmup_frames,
+                     mixed_scales=every_scale, batch=cfg.data.batch)
+    if not every_scale and abs(ds.scale - cfg.model.scale) > 1e-6:
         raise ValueError(f"model.scale {cfg.model.scale} but the training sequences have scale {ds.scale}")
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.optim.lr, weight_decay=cfg.optim.weight_decay)
     sched = torch.optim.lr_scheduler.LambdaLR(opt, lr_lambda(cfg))
@@ -160,8 +167,9 @@ def train(cfg: TrainConfig, resume: bool = False) -> dict:
                         persistent_workers=False)
     runlog = RunLog(out, cfg.optim.steps, start, cfg.run.tensorboard, enabled=d.main)
     if d.main and start == 0:
-        runlog.record(0, "model", {"params": count_parameters(model),
-                                   "macs_per_px": macs_per_output_pixel(RecurrentDenoiser(cfg.model))})
+        macs = (affinity.macs_per_output_pixel(build_model(cfg.model))["total"] if every_scale
+                else macs_per_output_pixel(RecurrentDenoiser(cfg.model)))
+        runlog.record(0, "model", {"params": count_parameters(model), "macs_per_px": macs})
     history = []
     zero_grad_run = 0
     t0 = time.perf_counter()
