@@ -13,15 +13,20 @@ Features"): a small U-Net drives the project's filters. Drawn in the order of :m
                                             a_q = exp(-b_k |f_kp - f_kq|^2) hit_q, a_p = w_k
     remodulate (denoise.common.modulation)  S x supersampled albedo + emission, at output size (TAAU path when
                                             upscaling): one model serves every scale
-    history                                 S (``feedback: output``, the paper's recursive filter) or T, and h
+    history                                 T (``feedback: temporal``, SVGF's) or S (``output``, the paper's
+                                            recursive filter), and h
 
-The prior (initialisation): the head also reads the guide g = [8 n, 8 z / 2^k, 0.7 log luminance] (normal, log
-relative depth, log luminance of the history where valid, else of this frame) and starts by copying it into the
-first 5 of each level's D feature dimensions, its weights on the U-Net's features small (std 1e-2, so gradients
-reach every layer from the first step). Untrained, each level is a geometric + luminance edge-stopping a-trous:
+The prior (initialisation): the head also reads the guide g = [normal, log relative depth, log luminance of the
+history where valid, else of this frame] and starts by copying 8 n and 2 z / 2^k into the first 4 of each level's
+D feature dimensions (the luminance column starts at 0: a fixed luminance scale cost 3-4 dB on the conformance room
+without SVGF's variance normalisation); its weights on the U-Net's features are small (std 1e-2, so gradients
+reach every layer from the first step). Untrained, levels 0 and 1 are a geometric edge-stopping a-trous:
 exp(-64 |n_p - n_q|^2) ~ (n_p . n_q)^128 (SVGF's sigma_n), log-depth differences scaled down 2x per level (SVGF
-scales its depth test by the tap distance), bandwidths 1, centre weights 1, alpha SVGF's schedule, the temporal
-kernel nearly the centre tap alone (s_t = 0.018). Training moves everything from there.
+scales its depth test by the tap distance); levels 2+ start closed (centre weight exp(4) = 55: nearly the
+identity; five open geometric levels overblurred by 4-6 dB); alpha is SVGF's schedule max(1/h, 0.05) on an
+unfiltered history (``feedback: temporal``, SVGF's feedback_level -1), the temporal kernel nearly the centre tap
+alone (s_t = 0.018). Measured untrained on val96 / the conformance room: within 0.7 dB of SVGF (docs/MODELS.md).
+Training moves everything from there.
 
 All history is explicit (:class:`AffinityState`, its tensors declared as the filters' states are, so the export
 flattens it generically); ``valid`` 0 means "no history" and one branch-free step serves every frame.
@@ -30,7 +35,6 @@ flattens it generically); ``valid`` 0 means "no history" and one branch-free ste
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 import torch
@@ -44,10 +48,9 @@ from rtdenoise.denoise.common.precision import storer
 from rtdenoise.denoise.common.reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
 from rtdenoise.denoise.common.state import carried, select_history, validity
 from rtdenoise.denoise.common.taps import Padded
-from rtdenoise.denoise.common.upsample import upscales
 from rtdenoise.frame import Frame
 
-from .blocks import ConvReLU, concat, conv
+from .blocks import ConvReLU, concat
 from .config import AffinityConfig
 
 CHANNELS = ("color", "albedo", "specular_albedo", "emission", "normal", "depth", "motion")

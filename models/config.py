@@ -51,8 +51,8 @@ class AffinityConfig(BaseModel):
                        "with its square (16: ~20k MAC/px with the taps, docs/MODELS.md)")
     levels: int = Field(5, ge=1, le=6, description="a-trous levels (steps 1, 2, 4, ...): filter radius 2^(levels+1)")
     taps: Literal[3, 5] = Field(5, description="taps per axis of a level (5: B3 spline as SVGF, 3: 3x3 gaussian)")
-    feature_dims: int = Field(8, ge=5, le=16, description="feature dimensions per a-trous level (the first 5 start "
-                              "as the guide: normal, depth, log luminance)")
+    feature_dims: int = Field(8, ge=5, le=16, description="feature dimensions per a-trous level (the first 4 start "
+                              "as the guide: normal, depth)")
     alpha_min: float = Field(0.05, gt=0.0, le=1.0, description="the untrained temporal blend max(1/h, alpha_min) "
                              "(SVGF's schedule; the network scales it per pixel)")
     max_history: int = Field(32, ge=1, le=1024, description="history length cap")

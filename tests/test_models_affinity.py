@@ -181,3 +181,21 @@ def test_a_model_file_round_trips_exactly(model, room, tmp_path):
     back = load_model(tmp_path / "a.pt")
     with torch.no_grad():
         assert torch.equal(model(room[0], None)[0], back(room[0], None)[0])
+
+
+@pytest.mark.slow
+def test_onnx_2x_graph_matches_torch_at_output_size(model, conformance_dir, tmp_path):
+    """The 2x graph remodulates at output size with the factors accumulated there (the filters' TAAU path)."""
+    from rtdenoise.export.onnx_affinity import export_affinity
+    from rtdenoise.export.runtime import OnnxStep
+    from rtdenoise.metrics import tonemap
+
+    seq = Sequence(conformance_dir / "room_x2")
+    rt = OnnxStep(export_affinity(model, tmp_path / "affinity_x2.onnx", scale=2))
+    frames = list(seq.frames(channels=rt.frame_inputs)) * 2  # 8 steps (the jump back at step 4 is a cut)
+    errs = []
+    for f, y in zip(frames, _run(model, seq, frames)[0]):
+        g = rt.step({n: getattr(f, n).numpy() for n in rt.frame_inputs}, f.jitter.numpy(), seq.meta.output_size)
+        assert g.shape == (1, 3, 64, 64)
+        errs.append((tonemap(torch.from_numpy(np.asarray(g, np.float32))) - tonemap(y)).abs().max().item())
+    assert len(errs) == 8 and max(errs) <= 1e-4, errs
