@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
+
+from rtdenoise.config import Strict
 
 # G-buffer inputs the network can take (each optional: a diffuse-only model drops the specular ones).
 MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "emission", "jitter")
@@ -18,8 +20,7 @@ SIZES: dict[str, tuple[int, tuple[int, int, int]]] = {
 }
 
 
-class ModelConfig(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class ModelConfig(Strict):
 
     size: Literal["tiny", "small", "base"] = Field("tiny", description="width preset, see SIZES")
     scale: float = Field(1.0, ge=1.0, le=3.0, description="output / input per axis (1, 1.3, 1.5, 1.7, 2, 3)")
@@ -39,12 +40,11 @@ class ModelConfig(BaseModel):
             raise ValueError(f"model.inputs: unknown {bad}; choose from {list(MODEL_INPUTS)}")
 
 
-class AffinityConfig(BaseModel):
+class AffinityConfig(Strict):
     """The affinity filter network (models/affinity.py): a small U-Net drives the project's reprojection, a
     temporal blend and a-trous levels of feature-affinity taps. One model serves every scale: it denoises at input
     size and the filters' remodulation brings it to the output size, so it has no ``scale``."""
 
-    model_config = ConfigDict(extra="forbid")
 
     arch: Literal["affinity"] = Field("affinity", description="selects this model class (the U-Net/KPN has none)")
     width: int = Field(16, ge=4, le=64, description="U-Net channels at input size (2x at half size); MAC/px grows "

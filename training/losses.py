@@ -27,22 +27,22 @@ from typing import Literal
 
 import kornia
 import torch
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 from torch import Tensor, nn
 
+from rtdenoise.config import Strict
 from rtdenoise.metrics import sanitize, tonemap
 
 from .flip_loss import DEFAULT_PPD, FLIPLoss
 from .perceptual import RandomFeaturesLoss
 from .vgg_loss import DEFAULT_LAYERS, LAYER_INDEX, VGGLoss
 
-class LossConfig(BaseModel):
+class LossConfig(Strict):
     """Every option of the training loss: one name each, with its default (the ``loss:`` section of a train config).
 
     A weight of 0 switches its term off (it is then not computed and reported as 0).
     """
 
-    model_config = ConfigDict(extra="forbid")
 
     l1_weight: float = Field(1.0, ge=0, description="weight of the L1 term")
     l1_space: Literal["tonemap", "log"] = Field(
