@@ -23,7 +23,7 @@ from rtdenoise.denoise.common.state import flatten, layout, unflatten
 from rtdenoise.frame import Frame
 from rtdenoise.models.affinity import CHANNELS, AffinityDenoiser, AffinityState
 
-from .onnx_filters import _basic_optimise, _dims, _restore_inputs, _trace_export
+from .onnx_filters import _basic_optimise, _dims, _restore_inputs, _trace_export, image_axes
 from .onnx_network import EXPORT_FORMAT, EXPORT_VERSION, config_hash
 
 
@@ -47,12 +47,7 @@ class AffinityStep(nn.Module):
         return ["output", *[f"next_{s}" for s in self.state]]
 
     def dynamic_axes(self) -> dict[str, dict[int, str]]:
-        out = {n: {2: "h", 3: "w"} for n in self.frames}
-        out["output"] = {2: "ho", 3: "wo"} if self.scale != 1 else {2: "h", 3: "w"}
-        for s, slot in self.layout.items():
-            if _dims(slot.shape):
-                out[f"prev_{s}"] = out[f"next_{s}"] = _dims(slot.shape)
-        return out
+        return image_axes(self.frames, self.layout, self.scale)
 
     def forward(self, *args: Tensor):
         it = iter(args)

@@ -159,6 +159,17 @@ def _dims(shape: tuple) -> dict[int, str]:
     return {i: s.lower() for i, s in enumerate(shape) if s in ("H", "W", "Ho", "Wo")}
 
 
+def image_axes(frames: list[str], state_layout: dict, scale: int) -> dict[str, dict[int, str]]:
+    """The dynamic axes of a step graph: every frame buffer (h, w), the output (ho, wo when upscaling) and every
+    state tensor with an image size, as ``prev_<name>`` and ``next_<name>``."""
+    out = {n: {2: "h", 3: "w"} for n in frames if n != "jitter"}
+    out["output"] = {2: "ho", 3: "wo"} if scale != 1 else {2: "h", 3: "w"}
+    for s, slot in state_layout.items():
+        if _dims(slot.shape):
+            out[f"prev_{s}"] = out[f"next_{s}"] = _dims(slot.shape)
+    return out
+
+
 class FilterStep(nn.Module):
     """A classical filter as a flat-tensor function (what the ONNX graph is).
 
@@ -191,12 +202,7 @@ class FilterStep(nn.Module):
 
     def dynamic_axes(self) -> dict[str, dict[int, str]]:
         """Every input and output with a dynamic image size, and its axes' names."""
-        out = {n: {2: "h", 3: "w"} for n in self.frames if n != "jitter"}
-        out["output"] = {2: "ho", 3: "wo"} if self.scale != 1 else {2: "h", 3: "w"}
-        for s, slot in self.layout.items():
-            if _dims(slot.shape):
-                out[f"prev_{s}"] = out[f"next_{s}"] = _dims(slot.shape)
-        return out
+        return image_axes(self.frames, self.layout, self.scale)
 
     def forward(self, *args: Tensor):
         it = iter(args)
