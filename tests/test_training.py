@@ -45,7 +45,8 @@ def test_unknown_or_mistyped_key_is_named(tmp_path, conformance_dir):
 
 
 def test_short_run_lowers_the_loss_and_saves_everything(tmp_path, conformance_dir):
-    cfg = load_config(_config(tmp_path, conformance_dir / "room_x1"), ["optim.steps=20", "run.log_every=20"])
+    cfg = load_config(_config(tmp_path, conformance_dir / "room_x1"), ["optim.steps=20", "run.log_every=20",
+                                                                        f"data.test=[{conformance_dir / 'room_x1'}]"])
     s = train(cfg)
     log = [json.loads(l) for l in (tmp_path / "run" / "log.jsonl").read_text().splitlines()]
     losses = [r["loss"] for r in log if "loss" in r and "kind" not in r]
@@ -54,6 +55,13 @@ def test_short_run_lowers_the_loss_and_saves_everything(tmp_path, conformance_di
     assert (tmp_path / "run" / "model.pt").exists() and (tmp_path / "run" / "config.yaml").exists()
     assert (tmp_path / "run" / "checkpoints" / "latest.pt").exists()
     assert any(r.get("kind") == "val/room_x1" and r["psnr"] > 10 for r in log)
+    # the test split is scored beside val (the same sequence here: a 1x model), each with its mean, and drawn
+    for split, name in (("val", "room_x1"), ("test", "room_x1")):
+        per_seq = [r for r in log if r.get("kind") == f"{split}/{name}"]
+        mean = [r for r in log if r.get("kind") == f"{split}/mean"]
+        assert per_seq and mean and mean[-1]["psnr"] == pytest.approx(per_seq[-1]["psnr"]), split
+    png = tmp_path / "run" / "curves.png"
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert first > 0 and last > 0
 
 

@@ -19,6 +19,8 @@ from .losses import LossConfig
 class DataConfig(Strict):
     train: list[Path] = Field(description="training sequence folders (one scale)")
     val: list[Path] = Field(default_factory=list, description="validation sequence folders (never trained on)")
+    test: list[Path] = Field(default_factory=list, description="test sequence folders: scored and logged with val "
+                             "(kind test/NAME), never trained on and never used to pick a checkpoint")
     renders: list[RenderSpec] = Field(default_factory=list, description="data sets to render (`rtdenoise render "
                                       "CONFIG --out OUT`) when sequences listed in train/val under OUT are missing")
     clip_frames: int = Field(4, ge=1, description="K: frames per clip backpropagated through (truncated BPTT)")

@@ -25,6 +25,7 @@ from rtdenoise.sequence import Sequence
 from . import distributed
 from .checkpoint import load_checkpoint, save_checkpoint
 from .config import TrainConfig, dump_config
+from .curves import plot_run
 from .data import Clip, ClipDataset, StepSampler, collate
 from .losses import DenoiseLoss
 from .runlog import RunLog
@@ -99,11 +100,19 @@ def validate(model: RecurrentDenoiser | affinity.AffinityDenoiser, sequences: li
     return res
 
 
+def record_split(runlog: RunLog, step: int, split: str, scores: dict[str, dict]) -> None:
+    """Log each sequence's mean metrics (kind ``SPLIT/NAME``) and their mean over the split (``SPLIT/mean``)."""
+    for name, m in scores.items():
+        runlog.record(step, f"{split}/{name}", m)
+    keys = set.intersection(*(set(k for k, v in m.items() if isinstance(v, (int, float))) for m in scores.values()))
+    runlog.record(step, f"{split}/mean", {k: sum(m[k] for m in scores.values()) / len(scores) for k in sorted(keys)})
+
+
 def ensure_data(cfg) -> None:
     """Render the configured data sets whose sequences are missing (deterministic: config + seeds rebuild them)."""
     from rtdenoise.data_gen.missing import render_missing
 
-    render_missing(cfg.data.renders, list(cfg.data.train) + list(cfg.data.val))
+    render_missing(cfg.data.renders, list(cfg.data.train) + list(cfg.data.val) + list(cfg.data.test))
 
 
 def init_state(init: RecurrentDenoiser | affinity.AffinityDenoiser, target: ModelConfig | AffinityConfig,
@@ -198,10 +207,11 @@ def train(cfg: TrainConfig, resume: bool = False) -> dict:
         done = step + 1
         if d.main and (done % cfg.run.checkpoint_every == 0 or done in (cfg.optim.steps, stop)):
             save_checkpoint(out / "checkpoints" / f"step_{done:07d}.pt", done, model, opt, sched, config=cfg.model_dump(mode="json"))
-        if d.main and cfg.data.val and (done % cfg.run.val_every == 0 or done == cfg.optim.steps):
-            v = validate(model, cfg.data.val)
-            for name, m in v.items():
-                runlog.record(done, f"val/{name}", m)
+        if d.main and (done % cfg.run.val_every == 0 or done == cfg.optim.steps):
+            for split, seqs in (("val", cfg.data.val), ("test", cfg.data.test)):
+                if seqs:
+                    record_split(runlog, done, split, validate(model, seqs))
+            plot_run(out)
     disagreement = distributed.weights_disagreement(model, d)
     summary = {"steps": stop, "start": start, "finished": stop == cfg.optim.steps, "wall_s": time.perf_counter() - t0,
                "first_loss": history[0] if history else None, "last_loss": history[-1] if history else None,
@@ -209,6 +219,7 @@ def train(cfg: TrainConfig, resume: bool = False) -> dict:
     if d.main:
         runlog.record(stop, "summary", summary)
         save_model(out / "model.pt", model, {"config": cfg.model_dump(mode="json"), "summary": summary})
+        plot_run(out)
     runlog.close()
     distributed.shutdown(d)
     return summary

@@ -1,0 +1,55 @@
+"""A run's training curves as one PNG: the training loss (and its running mean) and the mean PSNR of every scored
+split (``val/mean``, ``test/mean`` in ``log.jsonl``) against the step. Written by ``train`` after every scoring and at
+the end (``RUN/curves.png``)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+
+def read_log(path: Path) -> list[dict]:
+    return [json.loads(line) for line in Path(path).read_text().splitlines() if line.strip()]
+
+
+def running_mean(values: list[float], window: int) -> list[float]:
+    out, acc = [], 0.0
+    for i, v in enumerate(values):
+        acc += v - (values[i - window] if i >= window else 0.0)
+        out.append(acc / min(i + 1, window))
+    return out
+
+
+def plot_run(run: Path, png: Path | None = None) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    run = Path(run)
+    recs = read_log(run / "log.jsonl")
+    train = [r for r in recs if "kind" not in r and "loss" in r]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
+    if train:
+        steps, loss = [r["step"] for r in train], [r["loss"] for r in train]
+        a.plot(steps, loss, color="0.75", lw=0.8, label="loss (logged steps)")
+        a.plot(steps, running_mean(loss, 20), color="C0", lw=1.5, label="running mean (20 logs)")
+        a.set_yscale("log")
+    a.set_xlabel("step")
+    a.set_title("training loss")
+    a.legend(fontsize=8)
+    for i, split in enumerate(("val", "test")):
+        pts = [(r["step"], r["psnr"]) for r in recs if r.get("kind") == f"{split}/mean" and "psnr" in r]
+        if pts:
+            b.plot(*zip(*pts), marker="o", color=f"C{i + 1}", label=f"{split} mean PSNR")
+    b.set_xlabel("step")
+    b.set_ylabel("dB")
+    b.set_title("scored splits (never trained on)")
+    if b.lines:
+        b.legend(fontsize=8)
+    fig.suptitle(run.name)
+    fig.tight_layout()
+    png = png or run / "curves.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return png
