@@ -14,6 +14,7 @@ import argparse
 import csv
 import json
 import logging
+import math
 import platform
 import statistics
 import subprocess
@@ -251,8 +252,8 @@ def tables_md(rows: list[dict]) -> str:
         methods = list(dict.fromkeys(r["method"] for r in rs))
         seqs = list(dict.fromkeys(r["sequence"] for r in rs))
         for key, fmt in (("psnr", "{:.2f}"), ("temporal", "{:.4f}"), ("ssim", "{:.3f}"), ("flip", "{:.3f}"),
-                         ("energy", "{:.3f}")):
-            if key not in rs[0]:
+                         ("energy", "{:.3f}"), ("halo_db", "{:.2f}"), ("edge_hue", "{:.2f}")):
+            if not any(key in r for r in rs):
                 continue
             out.append(f"\n### {key} at {scale:g}x\n")
             out.append("| sequence | " + " | ".join(methods) + " |")
@@ -260,7 +261,8 @@ def tables_md(rows: list[dict]) -> str:
             for s in seqs + ["mean"]:
                 cells = []
                 for m in methods:
-                    vals = [r[key] for r in rs if r["method"] == m and (s == "mean" or r["sequence"] == s)]
+                    vals = [r[key] for r in rs if r["method"] == m and (s == "mean" or r["sequence"] == s)
+                            and key in r and math.isfinite(r[key])]  # halo_db: NaN without emitters
                     cells.append(fmt.format(statistics.fmean(vals)) if vals else "")
                 out.append(f"| {s} | " + " | ".join(cells) + " |")
         out.append(f"\n### cost at {scale:g}x\n")
@@ -319,8 +321,8 @@ def bench(cfg: BenchConfig, out: Path) -> dict:
            "date": time.strftime("%Y-%m-%d %H:%M:%S"), "wall_s": time.perf_counter() - t0,
            "config": cfg.model_dump(mode="json"), "sequences": results, "scene_needs": scene_needs_rows(rows)}
     write_json_atomic(out / "results.json", doc)
-    keys = ["sequence", "family", "scale", "method", "psnr", "ssim", "relmse", "flip", "temporal", "energy", "ms_per_frame",
-            "peak_mib", "macs_per_px"]
+    keys = ["sequence", "family", "scale", "method", "psnr", "ssim", "relmse", "flip", "temporal", "energy", "halo_db",
+            "edge_hue", "ms_per_frame", "peak_mib", "macs_per_px"]
     with open(out / "results.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
         w.writeheader()

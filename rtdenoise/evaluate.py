@@ -3,6 +3,12 @@
 Writes ``OUT/metrics.json`` (per frame and mean) and ``OUT/metrics.csv`` (one row per frame) and prints the means.
 ``energy`` is mean output / mean reference (linear HDR; per frame, and over the whole sequence as the ratio of the
 sums): 1 keeps the reference's brightness, below 1 loses light.
+
+Two region scores of the whole sequence (from the input G-buffers; absent when the sequence lacks the channels):
+``halo_db`` = 10 log10 of the mean squared error within 3 px of an emitter's edge over that of the pixels farther
+from every emitter (NaN without emitters; above 1 dB: a halo or dark ring around lights), and ``edge_hue`` = the
+mean chromaticity error of pixels at depth / object-id discontinuities over that of the rest (above 1: coloured
+outlines).
 """
 
 from __future__ import annotations
@@ -10,19 +16,61 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 from pathlib import Path
 from typing import Iterable
 
 import torch
 from tqdm import tqdm
 
-from .metrics import METRICS, frame_metrics
+from .metrics import (METRICS, chroma_error, emitter_edge_masks, frame_metrics, geometry_edge_mask, region_sums,
+                      squared_error)
 from .output import read_output
 from .sequence import Sequence, write_json_atomic
 
 
+HALO_RADIUS = 3  # output pixels either side of an emitter's edge
+
+
+class RegionScores:
+    """Accumulates the region sums of ``halo_db`` and ``edge_hue`` over a sequence's frames."""
+
+    def __init__(self, seq: Sequence):
+        self.seq = seq
+        self.channels = [c for c in ("emission", "depth", "object_id") if seq.has(c)]
+        self.sums = {"halo": [0.0] * 4, "hue": [0.0] * 4}
+
+    @property
+    def active(self) -> bool:
+        return "depth" in self.channels or "emission" in self.channels
+
+    def add(self, i: int, out: torch.Tensor, ref: torch.Tensor) -> None:
+        f = self.seq.frame(i, self.channels)
+        size = tuple(ref.shape[-2:])
+        if f.emission is not None:
+            band, rest = emitter_edge_masks(f.emission, size, HALO_RADIUS)
+            self._add("halo", region_sums(squared_error(out, ref), band, rest))
+        if f.depth is not None:
+            edges = geometry_edge_mask(f.depth, size, f.object_id)
+            self._add("hue", region_sums(chroma_error(out, ref), edges, ~edges))
+
+    def _add(self, key: str, sums) -> None:
+        self.sums[key] = [a + b for a, b in zip(self.sums[key], sums)]
+
+    def means(self) -> dict[str, float]:
+        res = {}
+        for key, name in (("halo", "halo_db"), ("hue", "edge_hue")):
+            si, ni, so, no = self.sums[key]
+            if ni > 0 and no > 0 and so > 0:
+                ratio = (si / ni) / (so / no)
+                res[name] = float(10 * math.log10(max(ratio, 1e-12))) if key == "halo" else float(ratio)
+            elif key == "halo" and "emission" in self.channels:
+                res[name] = float("nan")
+        return res
+
+
 def evaluate_frames(outputs: Iterable[torch.Tensor], seq: Sequence, with_flip: bool = True, progress: bool = False,
-                    flip_every: int = 1) -> dict:
+                    flip_every: int = 1, regions: bool = True) -> dict:
     """Metrics of a stream of outputs (1, 3, H, W) at output_size against ``seq``'s references, frame by frame.
 
     HDR-FLIP costs ~1 s per 96x96 frame on 2 cores; ``flip_every`` = k scores it on every k-th frame only (its mean
@@ -30,6 +78,7 @@ def evaluate_frames(outputs: Iterable[torch.Tensor], seq: Sequence, with_flip: b
     """
     per_frame = []
     prev = None
+    scores = RegionScores(seq) if regions else None
     it = enumerate(outputs)
     for i, out in tqdm(it, total=len(seq), desc="eval", disable=not progress, leave=False):
         ref = seq.reference(i).color
@@ -38,6 +87,8 @@ def evaluate_frames(outputs: Iterable[torch.Tensor], seq: Sequence, with_flip: b
         m = frame_metrics(out, ref, prev, with_flip=with_flip and i % flip_every == 0)
         m["frame"] = i
         per_frame.append(m)
+        if scores is not None and scores.active:
+            scores.add(i, out, ref)
         prev = (out, ref)
     keys = [k for k in METRICS if k in per_frame[0]]
     mean = {k: float(torch.tensor([f[k] for f in per_frame if k in f], dtype=torch.float64).mean()) for k in keys}
@@ -47,6 +98,8 @@ def evaluate_frames(outputs: Iterable[torch.Tensor], seq: Sequence, with_flip: b
     # in a mean of per-frame ratios)
     total_ref = sum(f["mean_reference"] for f in per_frame)
     mean["energy"] = sum(f["mean_output"] for f in per_frame) / total_ref if total_ref > 0 else float("nan")
+    if scores is not None and scores.active:
+        mean.update(scores.means())
     return {"sequence": str(seq.path), "frames": len(per_frame), "mean": mean, "per_frame": per_frame}
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import kornia
 import numpy as np
 import torch
+import torch.nn.functional as F
 from torch import Tensor
 
 RELMSE_EPS = 0.01
@@ -107,3 +108,66 @@ def frame_metrics(x: Tensor, ref: Tensor, prev: tuple[Tensor, Tensor] | None = N
     if with_flip:
         m["flip"] = flip(x, ref).item()
     return m
+
+
+# --- region metrics: where an artefact sits, not how large the mean error is -----------------------------------
+# Masks come from the input G-buffers, nearest-upsampled to output size (2x: each input pixel covers 2x2 output px).
+
+def _dilate(mask: Tensor, radius: int) -> Tensor:
+    return F.max_pool2d(mask.float(), 2 * radius + 1, 1, radius) > 0 if radius > 0 else mask
+
+
+def _erode(mask: Tensor, radius: int) -> Tensor:
+    return ~_dilate(~mask, radius)
+
+
+def _to_output(x: Tensor, size: tuple[int, int]) -> Tensor:
+    return x if tuple(x.shape[-2:]) == tuple(size) else F.interpolate(x.float(), size=size, mode="nearest")
+
+
+def emitter_edge_masks(emission: Tensor, size: tuple[int, int], radius: int = 3) -> tuple[Tensor, Tensor]:
+    """(band, rest) boolean masks (B, 1, H, W) at output ``size``: ``band`` = pixels within ``radius`` px of an
+    emitter's edge (either side; an emitter = emission luminance > 0), ``rest`` = pixels farther than ``radius``
+    from every emitter."""
+    lum = sanitize(emission).mean(1, keepdim=True)
+    m = _to_output(lum, size) > 0
+    near = _dilate(m, radius)
+    return near & ~_erode(m, radius), ~near
+
+
+def geometry_edge_mask(depth: Tensor, size: tuple[int, int], object_id: Tensor | None = None,
+                       rel_depth: float = 0.1, radius: int = 1) -> Tensor:
+    """Pixels (B, 1, H, W) at output ``size`` within ``radius`` px of a depth discontinuity (relative depth step
+    > ``rel_depth`` to a 4-neighbour, sky = depth 0 or non-finite counting as far) or an object-id change."""
+    z = torch.nan_to_num(depth.float(), nan=0.0, posinf=0.0, neginf=0.0)
+    z = torch.where(z > 0, z, torch.full_like(z, 1e9))
+    e = torch.zeros_like(z, dtype=torch.bool)
+    for a, b, dim in ((z[..., 1:, :], z[..., :-1, :], -2), (z[..., :, 1:], z[..., :, :-1], -1)):
+        step = (a - b).abs() > rel_depth * torch.minimum(a, b)
+        if object_id is not None:
+            o = object_id.float()
+            oa, ob = (o[..., 1:, :], o[..., :-1, :]) if dim == -2 else (o[..., :, 1:], o[..., :, :-1])
+            step = step | (oa != ob)
+        pad = (0, 0, 0, 1) if dim == -2 else (0, 1, 0, 0)
+        e = e | F.pad(step, pad) | F.pad(step, (pad[1], pad[0], pad[3], pad[2]))
+    return _dilate(_to_output(e, size) > 0, radius)
+
+
+def chroma_error(x: Tensor, ref: Tensor, floor: float = 0.02) -> Tensor:
+    """Per pixel (B, 1, H, W): L1 distance of the tonemapped chromaticities rgb / (r + g + b + floor): a coloured
+    outline (a cyan edge on a grey stair) is large here whatever its brightness; near-black pixels weigh little."""
+    a, b = tonemap(x), tonemap(ref)
+    ca = a / (a.sum(1, keepdim=True) + floor)
+    cb = b / (b.sum(1, keepdim=True) + floor)
+    return (ca - cb).abs().sum(1, keepdim=True)
+
+
+def squared_error(x: Tensor, ref: Tensor) -> Tensor:
+    """Per pixel (B, 1, H, W) squared error of the tonemapped frames (the PSNR's)."""
+    return (tonemap(x) - tonemap(ref)).pow(2).mean(1, keepdim=True)
+
+
+def region_sums(err: Tensor, inside: Tensor, outside: Tensor) -> tuple[float, float, float, float]:
+    """(sum of err inside, pixels inside, sum outside, pixels outside): summed over frames, a ratio of means."""
+    i, o = inside.to(err.dtype), outside.to(err.dtype)
+    return float((err * i).sum()), float(i.sum()), float((err * o).sum()), float(o.sum())
