@@ -50,7 +50,8 @@ def box_mean(x: Tensor, radius: int, weight: Tensor) -> Tensor:
 def box_clamp(value: Tensor, ref: Tensor, radius: int, sigma_scale, weight: Tensor) -> Tensor:
     """Clamp ``value`` into mean +- sigma_scale * std of ``ref`` over the (2r+1)^2 box (``weight``: valid taps),
     per channel; the box always holds ``ref`` itself, so a pixel on an edge (outside its neighbourhood's
-    mean +- k sigma) is not pulled towards its neighbours when value == ref. ReLAX's history clamp and TAA use it."""
+    mean +- k sigma) is not pulled towards its neighbours when value == ref. TAA and the supersampled factors use
+    it; ReLAX's history clamp builds the same box itself (its antilag also needs the sigma)."""
     lo, hi = box_bounds(ref, radius, sigma_scale, weight)
     return torch.minimum(torch.maximum(value, lo), hi)
 

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import math
+
 import torch
 from torch import Tensor
 
@@ -52,12 +54,15 @@ def young_spatial_mean(signal: Tensor, packed: Tensor, guide: Guide, params, bra
 
 def relax_atrous(signal: Tensor, variance: Tensor, guide: Guide, roughness: Tensor | None, phi_l: Tensor,
                  params, specular: bool) -> Tensor:
-    """``atrous_iterations`` levels at step 2^i of the 3x3 kernel {0.27901, 0.44198, 0.27901} (NRD)."""
+    """``atrous_iterations`` levels at step 2^i of the 3x3 kernel {0.27901, 0.44198, 0.27901} (NRD). The diffuse
+    normal weight tightens with the step: lobe fraction / sqrt(2^i) (NRD, ``lobe_fraction_per_step``)."""
     g = guide
     r = roughness if (specular and roughness is not None) else torch.ones_like(g.depth)
     cos_l = lobe_cos(r, params.lobe_angle_fraction, params.lobe_angle_slack_deg)
     for i in range(int(params.atrous_iterations)):
         step = 2 ** i
+        if params.lobe_fraction_per_step and not specular and step > 1:
+            cos_l = lobe_cos(r, params.lobe_angle_fraction / math.sqrt(step), params.lobe_angle_slack_deg)
         lum = luminance(signal)
         v = Views({"luminance": lum, "position": g.position, "normal": g.normal, "hit": g.hit, "roughness": r,
                    "variance": variance}, step)

@@ -26,6 +26,18 @@ class RelaxParams(ParamsBase):
                                    "NRD depthThreshold 0.003")
     clamp_sigma_scale: Tensor = knob(2.0, 0.5, 10.0, "history clamp box = mean +- scale * sigma of the fast history",
                                      "NRD historyClampingColorBoxSigmaScale 2")
+    antilag_acceleration: Tensor = knob(0.3, 0.0, 1.0, "history acceleration where the clamp moved the slow "
+                                        "history: both histories step toward the 5x5 mean of this frame's input by "
+                                        "10 x this x the clamp's share x |fast - slow| (specular a third of it); "
+                                        "0: off", "NRD RelaxAntilagSettings::accelerationAmount 0.3 (x "
+                                        "RELAX_ANTILAG_ACCELERATION_AMOUNT_SCALE 10, RELAX_HistoryClamping)")
+    antilag_reset: Tensor = knob(0.5, 0.0, 1.0, "partial history reset toward this frame's input where the slow "
+                                 "history's luminance leaves the 5x5 input mean by more than the two sigmas below "
+                                 "(specular half of it); 0: off", "NRD RelaxAntilagSettings::resetAmount 0.5")
+    antilag_spatial_sigma_scale: Tensor = knob(4.5, 0.0, 20.0, "reset tolerance, units of the fast history's 5x5 "
+                                               "luma sigma", "NRD RelaxAntilagSettings::spatialSigmaScale 4.5")
+    antilag_temporal_sigma_scale: Tensor = knob(0.5, 0.0, 20.0, "reset tolerance, units of this frame's 5x5 input "
+                                                "luminance sigma", "NRD RelaxAntilagSettings::temporalSigmaScale 0.5")
     factor_alpha: Tensor = knob(0.1, 0.01, 1.0, "minimum blend weight of this frame's demodulation factors and "
                                 "emission into their supersampled history", "this project: Falcor TAA alpha 0.1 "
                                 "(denoise/common/modulation.py)")
@@ -40,6 +52,11 @@ class RelaxParams(ParamsBase):
     max_accumulated_frames_diffuse: int = setting(30, "slow history cap", "NRD 30", (1, 255))
     max_accumulated_frames_specular: int = setting(30, "slow history cap", "NRD 30", (1, 255))
     fast_history_frames: int = setting(6, "fast history cap (the clamp box source)", "NRD 6", (1, 255))
+    moments_at_slow_rate: bool = setting(True, "the luminance moments accumulate at the slow history's rate and "
+                                         "follow its clamp, acceleration and reset (the variance m2 - m1^2 is kept "
+                                         "through them); false: at the fast rate, following the fast history",
+                                         "NRD (2nd moment in the slow history's alpha, RELAX_TemporalAccumulation; "
+                                         "2nd-moment correction, RELAX_HistoryClamping)")
     history_fix_frames: int = setting(3, "history fix applies while h <= this", "NRD historyFixFrameNum 3", (0, 16))
     history_fix_stride: float = setting(14.0, "history fix tap stride = round(stride / (1 + h)) px (0 px: no fix)",
                                         "NRD 14", (1.0, 64.0))
@@ -49,6 +66,10 @@ class RelaxParams(ParamsBase):
     prepass_radius_specular: float = setting(0.0, "pre-pass blur radius, px; 0: off", "this project 0 (NRD "
                                              "specularPrepassBlurRadius 50)", (0.0, 100.0))
     atrous_iterations: int = setting(5, "a-trous levels (3x3 taps at step 2^i)", "NRD atrousIterationNum 5", (0, 8))
+    lobe_fraction_per_step: bool = setting(True, "the diffuse normal weight of a-trous level i uses lobe fraction "
+                                           "lobe_angle_fraction / sqrt(2^i): stricter at the wider steps; false: "
+                                           "the same fraction at every level", "NRD RELAX_Atrous "
+                                           "(gLobeAngleFraction / sqrt(gStepSize))")
     symmetric_luminance_weight: bool = setting(True, "luminance weight uses the mean variance of centre and tap "
                                                "(energy-preserving)", "this project (NRD: centre only, set false)")
     young_spatial_frames: int = setting(1, "pixels with h <= this first take the 5x5 mean of their neighbours "
@@ -59,6 +80,12 @@ class RelaxParams(ParamsBase):
                                  "NRD enableAntiFirefly false")
     virtual_motion: bool = setting(True, "specular: blend surface and virtual motion by the GGX dominant factor",
                                    "NRD")
+    virtual_hitdist_min_3x3: bool = setting(True, "virtual motion uses the smallest hit distance of the 3x3 "
+                                            "neighbourhood (misses ignored); false: the pixel's own", "NRD "
+                                            "RELAX_TemporalAccumulation (minHitDist3x3)")
+    virtual_curvature: bool = setting(True, "virtual motion focuses the hit distance through the reflector's "
+                                      "curvature along the motion (thin lens: hit / (2 C hit + 1)); false: a flat "
+                                      "reflector", "NRD ApplyThinLensEquation, RELAX_TemporalAccumulation")
     lobe_angle_slack_deg: float = setting(0.15, "extra degrees added to the lobe half-angle (mirrors keep 1 px)",
                                           "NRD specularLobeAngleSlack 0.15", (0.0, 90.0))
     supersample_factors: bool = setting(True, "remodulate with the factors and emission accumulated over frames "
@@ -87,8 +114,9 @@ class RelaxState:
 
     diffuse: Tensor = carried(("B", 9, "H", "W"), "diffuse history, packed (relax/pack.py): slow colour 0:3 and "
                               "fast colour 3:6 (demodulated by NRD's diffuse factor, linear), luminance moments "
-                              "(L, L^2) 6:8, history length 8:9; the clamped temporal result (after history fix "
-                              "and clamp, before anti-firefly and the a-trous)")
+                              "(L, L^2) 6:8 (at the slow or the fast rate: moments_at_slow_rate), history length "
+                              "8:9; the clamped temporal result (after history fix, clamp and antilag, before "
+                              "anti-firefly and the a-trous)")
     specular: Tensor | None = carried(("B", 9, "H", "W"), "the same for the specular signal (None when the scene "
                                       "has none)")
     prev: PrevGeometry = nested(PrevGeometry)

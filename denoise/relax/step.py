@@ -1,5 +1,5 @@
 """ReLAX step (NRD order): hit-distance reconstruction, pre-pass, temporal accumulation, history fix, history
-clamping, anti-firefly, a-trous, remodulation; per signal (diffuse, and specular when the scene has it)."""
+clamping and antilag, anti-firefly, a-trous, remodulation; per signal (diffuse, and specular when the scene has it)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from .atrous import relax_atrous, variance_of, young_spatial_mean
 from .demodulate import DEMOD_EPS, Signals, demodulate_signals
 from .history_clamp import history_clamp
 from .history_fix import history_fix
-from .pack import history, slow
+from .pack import fast, history, slow
 from .params import RelaxParams, RelaxState, pixel_radius
 from .prepass import prepass
 from .temporal import fresh, temporal
@@ -65,7 +65,8 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
     if ok is not None:
         d_pack = select_history(ok, d_pack, fresh(diff))
         s_pack = None if s_pack is None else select_history(ok, s_pack, fresh(spec))
-    return filter_and_remodulate(frame, s, d_pack, s_pack, params, None if state is None else state.factors, ok)
+    return filter_and_remodulate(frame, s, d_pack, s_pack, params, None if state is None else state.factors, ok,
+                                 (diff, spec))
 
 
 def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tensor, Tensor | None]:
@@ -84,9 +85,13 @@ def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tens
 
 
 def filter_and_remodulate(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, params: RelaxParams,
-                          prev_factors: Tensor | None = None, history_ok: Tensor | None = None
-                          ) -> tuple[Tensor, RelaxState]:
-    """Everything after the temporal pass: history fix, clamp, anti-firefly, a-trous, remodulation, new state.
+                          prev_factors: Tensor | None = None, history_ok: Tensor | None = None,
+                          inputs: tuple[Tensor, Tensor | None] | None = None) -> tuple[Tensor, RelaxState]:
+    """Everything after the temporal pass: history fix, clamp and antilag, anti-firefly, a-trous, remodulation,
+    new state.
+
+    ``inputs``: this frame's (diffuse, specular) input to the temporal pass, the antilag's reference (None: the
+    packed histories' fast colour, i.e. a first frame).
 
     ``prev_factors``: the previous state's supersampled factors (None: start them afresh). They follow the diffuse
     history's reprojection (the factors are surface quantities, carried by surface motion).
@@ -96,13 +101,15 @@ def filter_and_remodulate(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tens
     g = s.guide
     branch_free = history_ok is not None
     outs = []
-    for pack, specular, phi in ((d_pack, False, params.phi_luminance_diffuse),
-                                (s_pack, True, params.phi_luminance_specular)):
+    inputs = inputs if inputs is not None else (None, None)
+    for pack, noisy, specular, phi in ((d_pack, inputs[0], False, params.phi_luminance_diffuse),
+                                       (s_pack, inputs[1], True, params.phi_luminance_specular)):
         if pack is None:
             outs.append(None)
             continue
+        noisy = fast(pack) if noisy is None else noisy
         pack = history_fix(pack, g, g.roughness if specular else None, params, branch_free)
-        pack = history_clamp(pack, g.hit, params.clamp_sigma_scale)
+        pack = history_clamp(pack, noisy, g.hit, params, specular)
         sig = slow(pack)
         if params.anti_firefly:
             sig = anti_firefly(sig, g.hit)
