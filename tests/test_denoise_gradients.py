@@ -103,11 +103,15 @@ def test_gradients_reach_every_knob(method, room):
     # a fast history shorter than the slow one (else the clamp box always holds the slow history), and for
     # ReLAX's roughness weight, which acts only between taps of different roughness that the plane and lobe
     # weights let mix, a wider lobe and plane tolerance (at the defaults its gradient was 4e-25 by the luck of
-    # the prepass taps' rotation, then exactly 0 under another rotation hash)
+    # the prepass taps' rotation, then exactly 0 under another rotation hash); ReLAX's clamp and antilag skip
+    # pixels the history fix rebuilt (h <= history_fix_frames, all of them in 3 frames: the fix is off here) and
+    # its reset acts only where the slow history leaves the input's 5x5 mean by more than the sigma tolerances
     settings = {"svgf": {"temperature": 8.0}, "asvgf": {"temperature": 8.0, "adaptive_levels": False},
-                "relax": {"temperature": 8.0, "fast_history_frames": 1}, "bilateral": {}}[method]
+                "relax": {"temperature": 8.0, "fast_history_frames": 1, "history_fix_frames": 0},
+                "bilateral": {}}[method]
     knobs = {"svgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "factor_alpha": 0.6},
-             "relax": {"lobe_angle_fraction": 0.9, "depth_threshold": 0.03, "factor_alpha": 0.6},
+             "relax": {"lobe_angle_fraction": 0.9, "depth_threshold": 0.03, "factor_alpha": 0.6,
+                       "antilag_spatial_sigma_scale": 0.5, "antilag_temporal_sigma_scale": 0.1},
              "asvgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "gradient_tolerance": 0.01, "factor_alpha": 0.6},
              "bilateral": {"sigma_albedo": 0.5}}[method]
     params = method_module(method).Params(**settings)
@@ -130,7 +134,9 @@ def test_bptt_through_four_frames(method, room):
     ref = seq.reference(3).color[..., 28:40, 22:34]
     knob = {"svgf": "alpha_color", "asvgf": "alpha_color", "relax": "clamp_sigma_scale"}[method]
     grads = []
-    settings = dict(SMOOTH[method], **({"fast_history_frames": 1} if method == "relax" else {}))
+    # ReLAX: no history fix, whose young pixels (h <= 3: frames 0-2) skip the clamp, so it acts before frame 3
+    settings = dict(SMOOTH[method], **({"fast_history_frames": 1, "history_fix_frames": 0} if method == "relax"
+                                       else {}))
     for detach in (None, 1):
         params = method_module(method).Params(**settings)
         if method != "relax":
