@@ -110,3 +110,13 @@ def test_step_sampler_resumes_and_splits_ranks():
     assert list(StepSampler(3, 6, 2)) == full[6:]
     r0, r1 = list(StepSampler(0, 3, 2, 0, 2)), list(StepSampler(0, 3, 2, 1, 2))
     assert not set(r0) & set(r1) and len(r0) == len(r1) == 6
+
+
+def test_crops_fit_when_the_output_is_not_input_times_scale(render_sequence):
+    # scale 3 at 32x32 output: input round(32 / 3) = 11 px spans 33 "output" px of a 32-px frame
+    seq_dir = render_sequence("smoke", frames=2, output_size=(32, 32), scale=3, reference_spp=4)
+    seq = Sequence(seq_dir)
+    assert seq.meta.input_size[0] * 3 > seq.meta.output_size[0]
+    ds = ClipDataset([seq_dir], ["color"], clip_frames=1, crop=30, augment=False, seed=0)
+    shapes = {tuple(ds[n]["reference"].shape[-2:]) for n in range(40)}
+    assert shapes == {(30, 30)}, shapes

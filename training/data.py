@@ -161,8 +161,12 @@ class ClipDataset(Dataset):
         if self.crop:
             cin = max(k, int(round(self.crop / scale / k)) * k)
             cin = min(cin, (w // k) * k, (h // k) * k)
-            x0 = int(g.integers((w - cin) // k + 1)) * k
-            y0 = int(g.integers((h - cin) // k + 1)) * k
+            # the origins whose output crop fits: input_size = round(output_size / scale), so at scale 3 a 43-px
+            # input spans 129 "output" px of a 128-px frame and the last input origins would overrun it
+            ow_, oh_ = s.meta.output_size
+            cout = round(cin * scale)
+            x0 = int(g.integers(min(w - cin, math.floor((ow_ - cout) / scale)) // k + 1)) * k
+            y0 = int(g.integers(min(h - cin, math.floor((oh_ - cout) / scale)) // k + 1)) * k
             cw = ch = cin
         else:
             x0 = y0 = 0

@@ -20,5 +20,5 @@ data:
   workers: 0
 # no perceptual term: its FLIP costs more than the model on 2 cores
 loss: {perceptual_weight: 0.0}
-optim: {steps: 800, lr: 0.001, warmup_steps: 20, grad_clip: 1.0}
-run: {out: runs/affinity, checkpoint_every: 100, val_every: 200, log_every: 10, threads: 1, tensorboard: true}
+optim: {steps: 500, lr: 0.001, warmup_steps: 20, grad_clip: 1.0}
+run: {out: runs/affinity, checkpoint_every: 100, val_every: 200, log_every: 10, threads: 2, tensorboard: true}
