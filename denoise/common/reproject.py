@@ -1,8 +1,19 @@
 """Backward reprojection of history with SVGF's validity tests (Falcor SVGFReproject), shared by every method.
 
-Where to read: the previous frame was rendered with its own jitter, so the buffer index of this pixel's surface
-in the previous frame is (pixel_centre + jitter_t + motion) - 0.5 - jitter_{t-1} (docs/DENOISERS.md,
-"Conventions every method shares"; ignoring both jitters misaligned world positions by 0.01-0.03 units at 128x128).
+Two places to read (docs/DENOISERS.md, "Conventions every method shares"):
+
+- the previous frame's *geometry* (depth, normal, hit) was rendered with its own jitter, so the buffer index of
+  this pixel's sample in the previous frame is (pixel_centre + jitter_t + motion) - 0.5 - jitter_{t-1}
+  (:func:`previous_coords`; ignoring both jitters misaligned world positions by 0.01-0.03 units at 128x128);
+- the *history* (colour, moments, history length) is an average over the jittered samples of a pixel, so it stands
+  for the pixel's area, centred on the pixel: it is read at pixel_centre + motion - 0.5 (:func:`history_coords`),
+  the convention of Falcor (``floor(pos) + motion``), NRD and Q2RTX. A static view then reads each history pixel
+  in place; read at the jittered offset it would be bilinearly resampled by jitter_t - jitter_{t-1} (0.25-0.6 px
+  with Halton(2, 3)) every frame, and the accumulated blur grows.
+
+With both, the geometry tests at the jittered coordinates decide whether this surface was seen, and each history
+tap is also tested against the geometry stored at that tap (Falcor's form), so a history read across a silhouette
+takes only the taps of this surface; the confidence is the product of the two.
 
 Validity of one bilinear tap (Falcor `isReprjValid`): on screen, both pixels hit geometry,
 |z_prev - z| / (fwidth(z) + 0.01) < depth_tolerance (10) and |n - n_prev| / (fwidth(n) + 0.01) < normal_tolerance
@@ -103,6 +114,12 @@ def previous_coords(frame_motion: Tensor, jitter: Tensor | None, prev_jitter: Te
     return pc + motion - 0.5 - pj
 
 
+def history_coords(frame_motion: Tensor) -> Tensor:
+    """Buffer-index coordinates (B, 2, H, W) of a pixel's history in the previous frame: centre + motion - 0.5
+    (no jitter: the history stands for the pixel's area). Non-finite motion goes off screen, as above."""
+    return previous_coords(frame_motion, None, None)
+
+
 def reference_depth(guide: Guide, prev: PrevGeometry) -> Tensor:
     """Depth this pixel's surface had in the previous camera (or the current depth without cameras/positions)."""
     if prev.camera is None or guide.position is None:
@@ -148,18 +165,31 @@ class _Taps:
 
 
 def reproject(coords: Tensor, guide: Guide, prev: PrevGeometry, history: Tensor,
-              cfg: ReprojectConfig) -> tuple[Tensor, Tensor]:
+              cfg: ReprojectConfig, at: Tensor | None = None) -> tuple[Tensor, Tensor]:
     """Bilinear backward reprojection with renormalised valid taps, then a 3x3 search, else no history.
 
     Args:
-        coords: previous-buffer coordinates (B, 2, H, W) from :func:`previous_coords` (pixel i centred at i).
+        coords: previous-buffer coordinates (B, 2, H, W) of this pixel's sample, from :func:`previous_coords`
+            (pixel i centred at i): where the geometry tests read.
         guide: this frame's geometry; prev: the previous frame's geometry.
         history: the previous frame's buffers to carry, packed along C (B, C, H, W), finite.
+        at: where the history is read, (B, 2, H, W) from :func:`history_coords` (module docstring); None: at
+            ``coords`` too (one footprint for both).
 
     Returns:
         (history read at this frame's pixels (B, C, H, W), confidence (B, 1, H, W): 1 = valid history, 0 = reset;
         soft between when ``cfg.temperature > 0``). Where confidence is 0 the history is 0, never NaN.
     """
+    if at is None:
+        return _reproject(coords, guide, prev, history, cfg)
+    _, seen = _reproject(coords, guide, prev, torch.zeros_like(history[:, :1]), cfg)  # the geometry tests
+    hist, conf = _reproject(at, guide, prev, history, cfg)
+    conf = conf * seen
+    return torch.where(conf > 0, hist, torch.zeros_like(hist)), conf
+
+
+def _reproject(coords: Tensor, guide: Guide, prev: PrevGeometry, history: Tensor,
+               cfg: ReprojectConfig) -> tuple[Tensor, Tensor]:
     taps = _Taps(guide, prev, history, cfg)
     cx, cy = coords[:, 0:1], coords[:, 1:2]
     x0, y0 = torch.floor(cx), torch.floor(cy)

@@ -70,6 +70,10 @@ class RelaxParams(ParamsBase):
                                       "this project (denoise/common/modulation.py)")
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
+    history_at_sample: bool = setting(False, "read the history where the geometry is read, at this pixel's jittered "
+                                      "sample (centre + jitter_t + motion - jitter_t-1); false: at the pixel centre "
+                                      "+ motion, so a static view is never resampled", "Falcor/NRD/Q2RTX: the centre "
+                                      "(docs/DENOISERS.md 'One history convention')")
     radius_reference_height: int = setting(1080, "NRD's pixel radii (pre-pass radii, history-fix stride) are meant for "
                                            "this image height and scale by H / it (0: unscaled); at 96x96 the "
                                            "unscaled radii blur a third of the image", "this project (NRD: "

@@ -7,6 +7,9 @@ of its roughness: mirrors follow the virtual motion, rough lobes the surface (NR
 Deviation from NRD, because format v1 carries 2D motion only: disocclusion uses the SVGF depth/normal tests of
 :mod:`..common.reproject` (depth compared in the previous camera) instead of NRD's plane distance between
 world positions, which needs 3D object motion and would reject every moving object.
+
+The histories are read at the pixel centre + motion, the geometry at the jittered sample (NRD reads history from
+the unjittered pixel centre; denoise/common/reproject.py), unless ``history_at_sample``.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from rtdenoise.camera import project
 from rtdenoise.frame import Frame
 
 from ..common.color import lerp, luminance
-from ..common.reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
+from ..common.reproject import PrevGeometry, ReprojectConfig, history_coords, previous_coords, reproject
 from .demodulate import Signals
 from .pack import CHANNELS, fast, history, moments, pack, slow
 
@@ -85,9 +88,10 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
                           params.fallback_3x3)
     motion = frame.motion if frame.motion is not None else torch.zeros_like(s.color[:, :2])
     coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(dtype)
+    at = None if params.history_at_sample else history_coords(motion).to(dtype)
     packs = [state.diffuse.to(dtype)] + ([state.specular.to(dtype)] if specular is not None and
                                        state.specular is not None else [])
-    hist, conf = reproject(coords, s.guide, state.prev, torch.cat(packs, 1), cfg)
+    hist, conf = reproject(coords, s.guide, state.prev, torch.cat(packs, 1), cfg, at)
     d = accumulate(diffuse, hist[:, :CHANNELS], conf, params.max_accumulated_frames_diffuse, params.fast_history_frames)
     if specular is None:
         return d, None
@@ -97,7 +101,8 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
     if params.virtual_motion and frame.camera is not None and state.prev.camera is not None:
         vcoords = virtual_coords(s, frame, state.prev, s.specular_hitdist if s.specular_hitdist is not None
                                  else torch.zeros_like(s.guide.depth), coords)
-        vh, vc = reproject(vcoords, s.guide, state.prev, state.specular.to(dtype), cfg)
+        vat = None if at is None else at + (vcoords - coords)  # the history moves with the virtual point too
+        vh, vc = reproject(vcoords, s.guide, state.prev, state.specular.to(dtype), cfg, vat)
         cam = frame.camera.to_world[:, :3, 3].to(dtype).view(-1, 3, 1, 1)
         v = cam - s.guide.position
         v = v / v.norm(dim=1, keepdim=True).clamp_min(1e-8)

@@ -64,6 +64,10 @@ class SVGFParams(ParamsBase):
                                  "this project", (0.0, 100.0))
     use_object_id: bool = setting(False, "also reject history from another object id", "paper (Falcor: no)")
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
+    history_at_sample: bool = setting(False, "read the history where the geometry is read, at this pixel's jittered "
+                                      "sample (centre + jitter_t + motion - jitter_t-1); false: at the pixel centre "
+                                      "+ motion, so a static view is never resampled", "Falcor/NRD/Q2RTX: the centre "
+                                      "(docs/DENOISERS.md 'One history convention')")
     specular_in_albedo: bool = setting(True, "demodulate by albedo + specular_albedo (metals: albedo 0)",
                                        "this project (Falcor/paper: albedo only, set false)")
     albedo_eps: float = setting(1e-3, "demodulation floor max(albedo, eps)", "Falcor 1e-3", (1e-8, 1.0))

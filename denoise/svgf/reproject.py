@@ -9,7 +9,7 @@ from rtdenoise.frame import Frame
 
 from ..common.color import lerp, luminance
 from ..common.modulation import Demodulated
-from ..common.reproject import ReprojectConfig, previous_coords, reproject
+from ..common.reproject import ReprojectConfig, history_coords, previous_coords, reproject
 from ..common.state import select_history
 
 
@@ -27,14 +27,16 @@ def sample_moments(illumination: Tensor) -> Tensor:
 def reproject_history(frame: Frame, demod: Demodulated, state, params, extra: Tensor | None = None
                       ) -> tuple[Tensor, Tensor]:
     """The previous (illumination 3, moments 2, history length 1[, extra]) read at this frame's pixels, and their
-    confidence. ``extra`` are more previous-frame channels to carry along (A-SVGF's lambda)."""
+    confidence. ``extra`` are more previous-frame channels to carry along (A-SVGF's lambda). The geometry tests
+    read at the jittered sample, the history at the pixel centre + motion (``history_at_sample``: at the sample
+    too; denoise/common/reproject.py)."""
     dtype = demod.compute_dtype
     parts = [state.illumination.to(dtype), state.moments.to(dtype), state.history.to(dtype)]
     packed = torch.cat(parts + ([extra.to(dtype)] if extra is not None else []), 1)
-    coords = previous_coords(frame.motion if frame.motion is not None else torch.zeros_like(demod.color[:, :2]),
-                             frame.jitter, state.prev.jitter)
-    hist, conf = reproject(coords.to(dtype), demod.guide, state.prev, packed, reproject_config(params))
-    return hist, conf
+    motion = frame.motion if frame.motion is not None else torch.zeros_like(demod.color[:, :2])
+    coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(dtype)
+    at = None if params.history_at_sample else history_coords(motion).to(dtype)
+    return reproject(coords, demod.guide, state.prev, packed, reproject_config(params), at)
 
 
 def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag_prev: Tensor | None = None,
