@@ -206,7 +206,8 @@ def accumulates_at_output(params, like: Tensor, out_size: tuple[int, int] | None
 def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor,
                         hit: Tensor, eps: float, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
                         jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma,
-                        history_ok: Tensor | None = None) -> tuple[Tensor, Tensor]:
+                        history_ok: Tensor | None = None, illumination_jitter: Tensor | None = None
+                        ) -> tuple[Tensor, Tensor]:
     """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
     docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
 
@@ -216,7 +217,8 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     state at output size (None, or another shape: start afresh). On surfaces the current factors are
     max(factor, eps) and the emission, on the background 0 and the colour seen, so a static view is exact.
     ``history_ok`` (B, 1, 1, 1) bool, the branch-free form: ``previous`` always has the state's shape and is
-    used where ``history_ok``; elsewhere the result is the fresh start's.
+    used where ``history_ok``; elsewhere the result is the fresh start's. ``illumination_jitter``: where the
+    illuminations' pixels sit (None: at this frame's samples, ``jitter``; zero: at the pixel centres).
     """
     zero = torch.zeros_like(color)
     cur = torch.cat([torch.where(hit > 0, f.clamp_min(eps), zero) for f in factors]
@@ -246,7 +248,7 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     for j, illum in enumerate(illuminations):
         # background illumination is the colour seen: take the surface's neighbours' so a silhouette does not mix it in
         filled = torch.where(hit > 0, illum, box_mean(illum, 1, hit))
-        out = out + to_output_size(filled, out_size, jitter) * acc[:, 3 * j: 3 * j + 3]
+        out = out + to_output_size(filled, out_size, jitter if illumination_jitter is None else illumination_jitter) * acc[:, 3 * j: 3 * j + 3]
     return out.clamp_min(0), torch.cat([acc, n], 1)
 
 
@@ -268,9 +270,15 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
     """
     size = output_size(frame)
     supersample = bool(getattr(params, "supersample_factors", False))
+    jitter = frame.jitter
+    if supersample and not getattr(params, "history_at_sample", True) and previous is not None and jitter is not None:
+        # the histories are read at the pixel centres, so once they exist the filtered result stands for the
+        # pixel centres, not for this frame's jittered samples: upsample it from there (a first frame: from the samples)
+        jitter = jitter * 0 if history_ok is None else torch.where(history_ok.view(-1, 1), jitter * 0, jitter)
     if supersample and params.factors_at_output and upscales(color, size):
         return remodulate_at_output(filtered, factors, emission, color, hit, eps, previous, frame.motion, confidence,
-                                   frame.jitter, size, params.factor_alpha, params.factor_box_sigma, history_ok)
+                                   frame.jitter, size, params.factor_alpha, params.factor_box_sigma, history_ok,
+                                   illumination_jitter=jitter)
     state = None
     if supersample:
         current = torch.cat(list(factors) + ([] if emission is None else [emission]), 1)
@@ -287,4 +295,4 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
     if emission is not None:
         out = out + emission
     out = torch.where(hit > 0, out, color)
-    return to_output_size(out, size, frame.jitter), state
+    return to_output_size(out, size, jitter), state
