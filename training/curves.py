@@ -28,7 +28,9 @@ def plot_run(run: Path, png: Path | None = None) -> Path:
 
     run = Path(run)
     recs = read_log(run / "log.jsonl")
-    train = [r for r in recs if "kind" not in r and "loss" in r]
+    # a resumed run appends the steps after its checkpoint again: the last record of a step is the one that holds
+    train = list({r["step"]: r for r in recs if "kind" not in r and "loss" in r}.values())
+    train.sort(key=lambda r: r["step"])
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
     if train:
         steps, loss = [r["step"] for r in train], [r["loss"] for r in train]
@@ -39,7 +41,7 @@ def plot_run(run: Path, png: Path | None = None) -> Path:
     a.set_title("training loss")
     a.legend(fontsize=8)
     for i, split in enumerate(("val", "test")):
-        pts = [(r["step"], r["psnr"]) for r in recs if r.get("kind") == f"{split}/mean" and "psnr" in r]
+        pts = sorted({r["step"]: r["psnr"] for r in recs if r.get("kind") == f"{split}/mean" and "psnr" in r}.items())
         if pts:
             b.plot(*zip(*pts), marker="o", color=f"C{i + 1}", label=f"{split} mean PSNR")
     b.set_xlabel("step")

@@ -104,8 +104,13 @@ def record_split(runlog: RunLog, step: int, split: str, scores: dict[str, dict])
     """Log each sequence's mean metrics (kind ``SPLIT/NAME``) and their mean over the split (``SPLIT/mean``)."""
     for name, m in scores.items():
         runlog.record(step, f"{split}/{name}", m)
-    keys = set.intersection(*(set(k for k, v in m.items() if isinstance(v, (int, float))) for m in scores.values()))
-    runlog.record(step, f"{split}/mean", {k: sum(m[k] for m in scores.values()) / len(scores) for k in sorted(keys)})
+    keys = sorted(set().union(*(set(k for k, v in m.items() if isinstance(v, (int, float))) for m in scores.values())))
+    means = {}
+    for k in keys:  # halo_db is NaN where no emitter is in view: the mean over the sequences that have one
+        vals = [m[k] for m in scores.values() if k in m and math.isfinite(m[k])]
+        if vals:
+            means[k] = sum(vals) / len(vals)
+    runlog.record(step, f"{split}/mean", means)
 
 
 def ensure_data(cfg) -> None:

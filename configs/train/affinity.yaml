@@ -14,11 +14,11 @@ data:
     - {config: configs/data/val96.yaml, out: out/data/val96}
     - {config: configs/data/test.yaml, out: out/data/test}
   clip_frames: 4
-  warmup_frames: 4
+  warmup_frames: 3
   crop: 64
-  batch: 4
+  batch: 3
   workers: 0
 # no perceptual term: its FLIP costs more than the model on 2 cores
 loss: {perceptual_weight: 0.0}
-optim: {steps: 500, lr: 0.001, warmup_steps: 20, grad_clip: 1.0}
-run: {out: runs/affinity, checkpoint_every: 100, val_every: 200, log_every: 10, threads: 2, tensorboard: true}
+optim: {steps: 400, lr: 0.001, warmup_steps: 20, grad_clip: 1.0}
+run: {out: runs/affinity, checkpoint_every: 50, val_every: 200, log_every: 10, threads: 1, tensorboard: true}

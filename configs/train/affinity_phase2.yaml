@@ -1,0 +1,21 @@
+# Second phase of the committed affinity network (models/checkpoints/affinity.pt): starts from phase 1's weights
+# (configs/train/affinity.yaml, 400 steps) with a fresh optimiser and a new cosine schedule, 1600 more steps on the
+# same data. Reproduce: rtdenoise train configs/train/affinity.yaml && rtdenoise train configs/train/affinity_phase2.yaml
+model: {arch: affinity, width: 16, levels: 5, taps: 5, feature_dims: 8}
+data:
+  train: [out/data/train_random_small/rv2_30000, out/data/train_random_small/rv2_30001, out/data/train_random_small/rv2_30002, out/data/train_random_small/rv2_30003, out/data/train_random_small/rv2_30004, out/data/train_random_small/rv2_30005, out/data/train_random_small/rv2_30006, out/data/train_random_small/rv2_30007, out/data/train_random_small/rv2_30008, out/data/train_random_small/rv2_30009, out/data/train_random_small/rv2_30010, out/data/train_random_small/rv2_30011, out/data/train_random_small/rv2_30012, out/data/train_random_small/rv2_30013, out/data/train_random_small/rv2_30014, out/data/train_random_small/rv2_30015, out/data/train_random_small/rv2_30016, out/data/train_random_small/rv2_30017]
+  val: [out/data/val96/diffuse_box_x1, out/data/val96/disocclusion_x1, out/data/val96/glossy_gallery_x1, out/data/val96/mirror_glass_x1, out/data/val96/small_lights_x1, out/data/val96/light_switch_x1, out/data/val96/small_lights_x2, out/data/val96/light_switch_x2]
+  test: [out/data/test/fence_x1, out/data/test/rolling_ball_x1, out/data/test/sky_exterior_x1, out/data/test/light_corridor_x1, out/data/test/glass_shelf_x1, out/data/test/camera_cut_x1]
+  renders:
+    - {config: configs/data/train_random_small.yaml, out: out/data/train_random_small}
+    - {config: configs/data/val96.yaml, out: out/data/val96}
+    - {config: configs/data/test.yaml, out: out/data/test}
+  clip_frames: 4
+  warmup_frames: 3
+  crop: 64
+  batch: 3
+  workers: 0
+# no perceptual term: its FLIP costs more than the model on 2 cores
+loss: {perceptual_weight: 0.0}
+optim: {steps: 1600, lr: 0.001, warmup_steps: 20, grad_clip: 1.0}
+run: {out: runs/affinity_phase2, init: runs/affinity/model.pt, checkpoint_every: 100, val_every: 400, log_every: 10, threads: 1, tensorboard: true}
