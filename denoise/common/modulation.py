@@ -31,6 +31,15 @@ remodulation: the clamp stops ghosts at disocclusions and lets an emitter that s
 are. Not in the SVGF paper, Falcor or NRD, which remodulate with the current frame and leave the aliasing to a TAA
 or DLSS pass that follows (rtdenoise.denoise.taa); ``supersample_factors: false`` gives their form.
 
+Emission is accumulated the same way with two differences (measured on glass_shelf_x1 and small_lights_x1,
+docs/DENOISERS.md "Emission history of small and moving emitters"): its box is the 3x3 min/max of this frame's
+emission, not mean +- sigma (a few bright samples among dark ones have mean + sigma far below their value, so a
+mostly covered pixel whose own sample missed was clamped down every frame); and where a pixel moves by
+``emission_surface_motion`` px or more, its emission history is read per surface (bilinear taps that pass the
+reprojection tests with the object id, :func:`surface_read`): a plain bilinear read there smears a small emitter over
+its neighbours every frame and the box cuts the smeared tails, so the emitter lost light each frame (its
+accumulated emission fell from 7600 to ~4100 in 16 frames against 7600 a frame in the input).
+
 Upscaling (output larger than input): accumulated at input size, the factors converge to the *input* pixel's
 footprint, and the bicubic upsample of the remodulated colour cannot bring back the detail of the output grid.
 There :func:`remodulate_at_output` accumulates them at output size, TAAU-style: each output pixel takes this
@@ -51,12 +60,13 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 from rtdenoise.resample import finite_motion, warp_previous_output
 
-from .color import rgb_to_ycocg, sanitize_radiance, ycocg_to_rgb
+from .color import lerp, rgb_to_ycocg, sanitize_radiance, ycocg_to_rgb
 from .gbuffer import Guide, make_guide
 from .inputs import output_size
 from . import precision
+from .reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
 from .state import select_history
-from .taps import box_bounds, box_clamp, box_mean
+from .taps import Padded, box_bounds, box_clamp, box_mean
 from .upsample import size_ratio, to_output_size, upscales
 
 
@@ -128,14 +138,40 @@ def fresh_state(factors: Tensor) -> Tensor:
     return torch.cat([factors, torch.ones_like(factors[:, :1])], 1)
 
 
+@dataclass
+class EmissionHistory:
+    """How :func:`supersample_factors` treats the emission (the last 3 factor channels); None: as the albedo."""
+
+    minmax_box: bool  # clamp to the 3x3 min/max of this frame's emission (else the albedo's mean +- sigma box)
+    surface_motion: float  # at this motion (input px) or more, read the history per surface (``read``)
+    read: "callable | None" = None  # previous state -> (read per surface (B, C + 1, H, W), confidence (B, 1, H, W))
+
+
+def surface_read(guide: Guide, prev: PrevGeometry, motion: Tensor, params):
+    """The per-surface read of the factors' state: bilinear taps at pixel centre + motion that pass the filter's
+    reprojection tests (depth, normal) and, where both frames carry it, the object id (a 2-px emitter has a
+    depth fwidth as large as its depth step to the wall, so the depth test alone accepts the wall), renormalised;
+    else the 3x3 search (common/reproject.py). Returns a function previous state -> (state read, confidence)."""
+    cfg = ReprojectConfig(params.depth_tolerance, params.normal_tolerance, params.temperature, True,
+                          params.fallback_3x3)
+
+    def read(state: Tensor) -> tuple[Tensor, Tensor]:
+        coords = previous_coords(motion, None, None).to(state.dtype)  # the factors stand for the pixel's area
+        return reproject(coords, guide, prev, state, cfg)
+
+    return read
+
+
 def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
-                        hit: Tensor, alpha, box_sigma) -> tuple[Tensor, Tensor]:
+                        hit: Tensor, alpha, box_sigma, emission: EmissionHistory | None = None
+                        ) -> tuple[Tensor, Tensor]:
     """Accumulate ``factors`` (B, C, H, W) over frames (module docstring).
 
     ``previous``: the last call's state (B, C + 1, H, W), or None (first frame, or the scene's channels changed);
     ``motion`` (B, 2, H, W) input pixels, previous minus current position (None: a static view); ``valid``
     (B, 1, H, W) in [0, 1] the filter's reprojection confidence this frame; ``hit`` (B, 1, H, W) 1 on surfaces
-    (the box statistics use surface pixels only: background factors are placeholders).
+    (the box statistics use surface pixels only: background factors are placeholders). ``emission``: the last 3
+    channels are emission, treated as :class:`EmissionHistory` says (None: like the others).
 
     Returns (factors to remodulate with (B, C, H, W), new state (B, C + 1, H, W): factors and count).
     """
@@ -150,7 +186,36 @@ def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor
     prev = _rgb(box_clamp(_ycocg(warped[:, :-1]), _ycocg(factors), 1, box_sigma, hit))
     a = torch.maximum(1 / n, alpha * torch.ones_like(n))  # alpha: a float or a 0-dim tensor (an ONNX input)
     out = prev + a * (factors - prev)
+    if emission is None:
+        return out, torch.cat([out, n], 1)
+    k = factors.shape[1] - 3
+    now, prev_e, n_e = factors[:, k:], warped[:, k:-1], n
+    if emission.read is not None:  # moving pixels: the history of this sample's surface only
+        surface, conf = emission.read(previous.to(factors.dtype))
+        moving = (m.norm(dim=1, keepdim=True) >= emission.surface_motion).to(m.dtype)
+        keep_s = conf * hit
+        prev_e = lerp(prev_e, surface[:, k:-1], moving)
+        n_e = lerp(n, keep_s * (surface[:, -1:].clamp(0, MAX_COUNT - 1) + 1) + (1 - keep_s), moving)
+    if emission.minmax_box:
+        lo, hi = box_min_max(now, hit)
+        prev_e = torch.minimum(torch.maximum(prev_e, lo), hi)
+    else:
+        prev_e = _rgb(box_clamp(_ycocg(prev_e), _ycocg(now), 1, box_sigma, hit))
+    a_e = torch.maximum(1 / n_e, alpha * torch.ones_like(n_e))
+    out = torch.cat([out[:, :k], prev_e + a_e * (now - prev_e)], 1)
     return out, torch.cat([out, n], 1)
+
+
+def box_min_max(x: Tensor, hit: Tensor) -> tuple[Tensor, Tensor]:
+    """Per channel, the min and max of ``x`` (B, C, H, W) over the 3x3 box's surface pixels (``hit``; the pixel
+    itself always counts)."""
+    big = torch.finfo(x.dtype).max
+    pad = Padded(torch.cat([torch.where(hit > 0, x, -big), torch.where(hit > 0, x, big)], 1), 1)
+    c = x.shape[1]
+    taps = [pad.tap(dx, dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1)]
+    hi = torch.stack([t[:, :c] for t in taps]).amax(0)
+    lo = torch.stack([t[:, c:] for t in taps]).amin(0)
+    return torch.minimum(lo, x), torch.maximum(hi, x)
 
 
 def reconstruct_at_output(x: Tensor, out_size: tuple[int, int], jitter: Tensor | None
@@ -252,7 +317,8 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
 
 def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor, hit: Tensor,
                eps: float, frame: Frame, params, previous: Tensor | None, confidence: Tensor,
-               history_ok: Tensor | None = None) -> tuple[Tensor, Tensor | None]:
+               history_ok: Tensor | None = None, guide: Guide | None = None, prev: PrevGeometry | None = None
+               ) -> tuple[Tensor, Tensor | None]:
     """The one way back from the filtered illumination to radiance at the output size, for every method.
 
     ``filtered``: the K denoised illuminations (B, 3, H, W) (SVGF: one; ReLAX: diffuse, specular) and
@@ -263,6 +329,8 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
     ``factors_at_output`` (:func:`remodulate_at_output`), else at input size (:func:`supersample_factors`) and
     the remodulated colour goes through the jitter-aware bicubic. ``history_ok`` (B, 1, 1, 1) bool: the
     branch-free form (``previous`` always given; where not ok, the result equals the first frame's).
+    ``guide`` and ``prev`` (this frame's and the previous frame's geometry): the per-surface read of the emission
+    history of moving pixels (``emission_surface_motion``; without them every pixel is read as a static one).
 
     Returns (radiance (B, 3, H_out, W_out), the factors' new state or None without ``supersample_factors``).
     """
@@ -277,8 +345,15 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
         if history_ok is not None:  # no history: this frame's factors with a count of 1, as previous=None gives
             previous = select_history(history_ok, previous.to(current.dtype), fresh_state(current))
             confidence = select_history(history_ok, confidence, torch.zeros_like(confidence))
+        em = None
+        if emission is not None:
+            read = None
+            if guide is not None and prev is not None and previous is not None:
+                m = torch.zeros_like(current[:, :2]) if frame.motion is None else finite_motion(frame.motion.to(current))
+                read = surface_read(guide, prev, m, params)
+            em = EmissionHistory(params.emission_minmax_box, params.emission_surface_motion, read)
         accumulated, state = supersample_factors(current, previous, frame.motion, confidence, hit, params.factor_alpha,
-                                                 params.factor_box_sigma)
+                                                 params.factor_box_sigma, em)
         split = accumulated.split(3, 1)
         factors, emission = split[:len(factors)], (None if emission is None else split[len(factors)])
     out = filtered[0] * factors[0].clamp_min(eps)

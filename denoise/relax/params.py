@@ -95,6 +95,16 @@ class RelaxParams(ParamsBase):
                                       "(TAAU-style: this frame's 3x3 samples by distance) and remodulate there; "
                                       "false: at input size, then the bicubic upsample of the colour",
                                       "this project (denoise/common/modulation.py)")
+    emission_minmax_box: bool = setting(True, "the supersampled emission's history is clamped to the 3x3 min/max of "
+                                        "this frame's emission (false: the albedo's mean +- factor_box_sigma box, "
+                                        "which clamps a small bright emitter down)",
+                                        "this project (docs/DENOISERS.md 'Emission history of small and moving "
+                                        "emitters')")
+    emission_surface_motion: float = setting(2.0, "pixels moving this far (input px) or more read their emission "
+                                             "history per surface (object id and depth tested taps) instead of "
+                                             "bilinearly across edges (1e9: never, the earlier form)",
+                                             "this project (docs/DENOISERS.md 'Emission history of small and "
+                                             "moving emitters')", (0.0, 1e9))
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
     radius_reference_height: int = setting(1080, "NRD's pixel radii (pre-pass radii, history-fix stride) are meant for "

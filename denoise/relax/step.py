@@ -36,7 +36,7 @@ def channels(contents, present) -> list[str]:
     else:
         names.remove("diffuse")  # colour - emission is the whole (diffuse) signal
     if contents is None or contents.emission:
-        names.append("emission")
+        names += ["emission", "object_id"]  # object_id: the emission history's per-surface read
     return [n for n in names if n in present]
 
 
@@ -66,7 +66,7 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
         d_pack = select_history(ok, d_pack, fresh(diff))
         s_pack = None if s_pack is None else select_history(ok, s_pack, fresh(spec))
     return filter_and_remodulate(frame, s, d_pack, s_pack, params, None if state is None else state.factors, ok,
-                                 (diff, spec))
+                                 (diff, spec), None if state is None else state.prev)
 
 
 def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tensor, Tensor | None]:
@@ -86,12 +86,15 @@ def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tens
 
 def filter_and_remodulate(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tensor | None, params: RelaxParams,
                           prev_factors: Tensor | None = None, history_ok: Tensor | None = None,
-                          inputs: tuple[Tensor, Tensor | None] | None = None) -> tuple[Tensor, RelaxState]:
+                          inputs: tuple[Tensor, Tensor | None] | None = None,
+                          prev_geometry: PrevGeometry | None = None) -> tuple[Tensor, RelaxState]:
     """Everything after the temporal pass: history fix, clamp and antilag, anti-firefly, a-trous, remodulation,
     new state.
 
     ``inputs``: this frame's (diffuse, specular) input to the temporal pass, the antilag's reference (None: the
     packed histories' fast colour, i.e. a first frame).
+
+    ``prev_geometry``: the previous state's geometry (the emission history's per-surface read; None: none).
 
     ``prev_factors``: the previous state's supersampled factors (None: start them afresh). They follow the diffuse
     history's reprojection (the factors are surface quantities, carried by surface motion).
@@ -125,7 +128,7 @@ def filter_and_remodulate(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tens
     if s_out is not None:
         filtered, factors = filtered + [s_out], factors + [s.specular_factor]
     out, factor_state = remodulate(filtered, factors, s.emission, s.color, g.hit, DEMOD_EPS, frame, params,
-                                   prev_factors, confidence, history_ok)
+                                   prev_factors, confidence, history_ok, g, prev_geometry)
     store = storer(s.dtype)
     # the history fed back is the clamped temporal result, not the a-trous output (NRD)
     new_state = RelaxState(store(d_pack), None if spec_res is None else store(spec_res[0]),

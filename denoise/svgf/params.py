@@ -54,6 +54,16 @@ class SVGFParams(ParamsBase):
                                       "(TAAU-style: this frame's 3x3 samples by distance) and remodulate there; "
                                       "false: at input size, then the bicubic upsample of the colour",
                                       "this project (denoise/common/modulation.py)")
+    emission_minmax_box: bool = setting(True, "the supersampled emission's history is clamped to the 3x3 min/max of "
+                                        "this frame's emission (false: the albedo's mean +- factor_box_sigma box, "
+                                        "which clamps a small bright emitter down)",
+                                        "this project (docs/DENOISERS.md 'Emission history of small and moving "
+                                        "emitters')")
+    emission_surface_motion: float = setting(2.0, "pixels moving this far (input px) or more read their emission "
+                                             "history per surface (object id and depth tested taps) instead of "
+                                             "bilinearly across edges (1e9: never, the earlier form)",
+                                             "this project (docs/DENOISERS.md 'Emission history of small and "
+                                             "moving emitters')", (0.0, 1e9))
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))

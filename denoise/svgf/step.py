@@ -52,7 +52,7 @@ def step(frame: Frame, state: SVGFState | None, params: SVGFParams, branch_free:
     filtered, feedback = atrous(illum, variance, demod.guide, params, params.levels, params.feedback_level)
     out, factor_state = remodulate(
         [filtered], [demod.factor], demod.emission, demod.color, demod.guide.hit, params.albedo_eps, frame, params,
-        None if state is None else state.factors, conf, ok)
+        None if state is None else state.factors, conf, ok, demod.guide, None if state is None else state.prev)
     store = storer(demod.dtype)
     new_state = SVGFState(store(feedback), store(moments), store(h),
                           PrevGeometry.of(demod.guide, frame.jitter, frame.camera, store),
