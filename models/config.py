@@ -64,6 +64,11 @@ class AffinityConfig(Strict):
     factors_at_output: bool = Field(True, description="upscaling: accumulate those factors at output size (TAAU)")
     factor_alpha: float = Field(0.1, ge=0.01, le=1.0, description="minimum blend weight of the factors' history")
     factor_box_sigma: float = Field(1.0, ge=0.0, le=15.0, description="the factors' history clamp box, in std")
+    emission_minmax_box: bool = Field(True, description="the emission's history is clamped to the 3x3 min/max of "
+                                      "this frame's emission (false: the albedo's mean +- sigma box)")
+    emission_surface_motion: float = Field(1e9, ge=0.0, le=1e9, description="the filters' per-surface emission read "
+                                           "of moving pixels; the network passes no geometry to it, so every pixel "
+                                           "is read as a static one whatever this is")
     albedo_eps: float = Field(1e-3, gt=0.0, description="demodulation floor max(albedo, eps)")
     max_radiance: float = Field(65504.0, gt=1.0, description="input radiance ceiling (fireflies, +Inf)")
 
