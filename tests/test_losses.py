@@ -122,6 +122,22 @@ def test_l1_is_zero_for_identical_frames_and_positive_for_noisy(room, space):
     assert l1_loss(noisy, ref, space).item() > 0.01
 
 
+def test_energy_term_sees_lost_light_that_l1_on_display_values_prefers(room):
+    # the L1 minimiser of heavy-tailed noise is its median: darker than the mean the reference converges to
+    from rtdenoise.training.losses import energy_loss
+
+    ref, noisy = room["ref"][0], room["noisy"][0]
+    assert energy_loss(ref, ref).item() == 0.0
+    dark = ref * 0.85
+    assert energy_loss(dark, ref).item() > 0.01
+    # a uniformly 15 % dark frame beats the noisy input in L1 (display values), the energy term says otherwise
+    assert l1_loss(dark, ref).item() < l1_loss(noisy, ref).item()
+    assert energy_loss(dark, ref).item() > energy_loss(noisy, ref, block=16).item()
+    x = dark.clone().requires_grad_(True)
+    energy_loss(x, ref).backward()
+    assert torch.isfinite(x.grad).all() and (x.grad[ref > 0.01] < 0).float().mean() > 0.99  # pushes it brighter
+
+
 # ---------------------------------------------------------------------------------------------------- temporal
 
 

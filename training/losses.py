@@ -27,6 +27,7 @@ from typing import Literal
 
 import kornia
 import torch
+import torch.nn.functional as F
 from pydantic import Field, field_validator, model_validator
 from torch import Tensor, nn
 
@@ -57,6 +58,10 @@ class LossConfig(Strict):
     temporal_distance: Literal["l1", "dssim"] = Field(
         "l1", description="D of the motion-compensated form; unused by the dssim form")
     ssim_window: int = Field(11, ge=3, le=31, description="DSSIM Gaussian window, taps per axis (odd)")
+    energy_weight: float = Field(0.0, ge=0, description="weight of the energy term: L1 of log(1 + x) between the "
+                                 "block means of linear HDR output and reference (L1 on display values alone "
+                                 "learns a median, darker than the mean under heavy-tailed noise)")
+    energy_block: int = Field(8, ge=1, le=64, description="block size (output px) of the energy term's means")
     perceptual_weight: float = Field(0.2, ge=0, description="weight of the perceptual term")
     perceptual_kind: Literal["flip", "vgg", "random_features"] = Field(
         "flip", description="flip: differentiable LDR-FLIP; vgg: VGG-16 features (needs vgg_weights); "
@@ -112,6 +117,15 @@ def loss_space(x: Tensor, space: str = "tonemap") -> Tensor:
     if space == "log":
         return torch.log1p(sanitize(x).clamp_min(0))
     raise ValueError(f"space must be 'tonemap' or 'log', got {space!r}")
+
+
+def energy_loss(out: Tensor, ref: Tensor, block: int = 8) -> Tensor:
+    """Mean |log(1 + m(out)) - log(1 + m(ref))| with m the ``block`` x ``block`` means of linear HDR (B, 3, H, W)
+    frames (a partial block at the border is its own mean): where light is lost or added, not where noise is; log
+    so a bright emitter's deficit counts by its ratio, not its size. A scalar >= 0."""
+    k = min(block, out.shape[-2], out.shape[-1])
+    pool = lambda x: F.avg_pool2d(sanitize(x).clamp_min(0), k, k, ceil_mode=True)  # noqa: E731
+    return (torch.log1p(pool(out)) - torch.log1p(pool(ref))).abs().mean()
 
 
 def l1_loss(out: Tensor, ref: Tensor, space: str = "tonemap") -> Tensor:
@@ -212,14 +226,14 @@ class DenoiseLoss(nn.Module):
 
     Returns:
         ``total`` (scalar with gradient) = sum of weight * term, and ``terms``: the unweighted ``l1``,
-        ``temporal``, ``perceptual`` values, detached, for logging (0 for a switched-off term).
+        ``temporal``, ``perceptual``, ``energy`` values, detached, for logging (0 for a switched-off term).
 
     Example:
         >>> loss = DenoiseLoss(LossConfig(perceptual_kind="random_features"))
         >>> x = torch.rand(1, 3, 16, 16)
         >>> total, terms = loss(x, x)
         >>> float(total), sorted(terms)
-        (0.0, ['l1', 'perceptual', 'temporal'])
+        (0.0, ['energy', 'l1', 'perceptual', 'temporal'])
     """
 
     def __init__(self, config: LossConfig | None = None) -> None:
@@ -239,9 +253,11 @@ class DenoiseLoss(nn.Module):
         c = self.config
         _check_pair(out, ref, "out and ref")
         zero = out.new_zeros(())
-        terms = {"l1": zero, "temporal": zero, "perceptual": zero}
+        terms = {"l1": zero, "temporal": zero, "perceptual": zero, "energy": zero}
         if c.l1_weight > 0:
             terms["l1"] = l1_loss(out, ref, c.l1_space)
+        if c.energy_weight > 0:
+            terms["energy"] = energy_loss(out, ref, c.energy_block)
         if c.temporal_weight > 0 and out_prev_warped is not None:
             if c.temporal_form == "dssim":
                 terms["temporal"] = temporal_dssim_loss(out, out_prev_warped, valid, c.ssim_window)
@@ -253,5 +269,5 @@ class DenoiseLoss(nn.Module):
         if self.perceptual is not None:
             terms["perceptual"] = self.perceptual(tonemap(out), tonemap(ref))
         total = (c.l1_weight * terms["l1"] + c.temporal_weight * terms["temporal"]
-                 + c.perceptual_weight * terms["perceptual"])
+                 + c.perceptual_weight * terms["perceptual"] + c.energy_weight * terms["energy"])
         return total, {k: v.detach() for k, v in terms.items()}

@@ -1,6 +1,6 @@
 # Second phase of the committed affinity network (models/checkpoints/affinity.pt): starts from phase 1's weights
 # (configs/train/affinity.yaml, 400 steps) with a fresh optimiser and a new cosine schedule, 1600 more steps on the
-# same data. Reproduce: rtdenoise train configs/train/affinity.yaml && rtdenoise train configs/train/affinity_phase2.yaml
+# same data, stopped after 1000 of them (run.stop_after; lr 3.1e-4 there). Reproduce: rtdenoise train configs/train/affinity.yaml && rtdenoise train configs/train/affinity_phase2.yaml
 model: {arch: affinity, width: 16, levels: 5, taps: 5, feature_dims: 8}
 data:
   train: [out/data/train_random_small/rv2_30000, out/data/train_random_small/rv2_30001, out/data/train_random_small/rv2_30002, out/data/train_random_small/rv2_30003, out/data/train_random_small/rv2_30004, out/data/train_random_small/rv2_30005, out/data/train_random_small/rv2_30006, out/data/train_random_small/rv2_30007, out/data/train_random_small/rv2_30008, out/data/train_random_small/rv2_30009, out/data/train_random_small/rv2_30010, out/data/train_random_small/rv2_30011, out/data/train_random_small/rv2_30012, out/data/train_random_small/rv2_30013, out/data/train_random_small/rv2_30014, out/data/train_random_small/rv2_30015, out/data/train_random_small/rv2_30016, out/data/train_random_small/rv2_30017]
@@ -18,4 +18,4 @@ data:
 # no perceptual term: its FLIP costs more than the model on 2 cores
 loss: {perceptual_weight: 0.0}
 optim: {steps: 1600, lr: 0.001, warmup_steps: 20, grad_clip: 1.0}
-run: {out: runs/affinity_phase2, init: runs/affinity/model.pt, checkpoint_every: 100, val_every: 400, log_every: 10, threads: 1, tensorboard: true}
+run: {out: runs/affinity_phase2, init: runs/affinity/model.pt, stop_after: 1000, checkpoint_every: 100, val_every: 400, log_every: 10, threads: 1, tensorboard: true}
