@@ -20,20 +20,37 @@ def running_mean(values: list[float], window: int) -> list[float]:
     return out
 
 
-def plot_run(run: Path, png: Path | None = None) -> Path:
+def _series(run: Path) -> tuple[list[dict], dict[str, list[tuple[int, float]]]]:
+    recs = read_log(Path(run) / "log.jsonl")
+    # a resumed run appends the steps after its checkpoint again: the last record of a step is the one that holds
+    train = sorted({r["step"]: r for r in recs if "kind" not in r and "loss" in r}.values(), key=lambda r: r["step"])
+    splits = {split: sorted({r["step"]: r["psnr"] for r in recs
+                             if r.get("kind") == f"{split}/mean" and "psnr" in r}.items()) for split in ("val", "test")}
+    return train, splits
+
+
+def plot_run(run: Path, png: Path | None = None, earlier: tuple[Path, ...] = ()) -> Path:
+    """Draw ``run``'s curves into ``png`` (default ``RUN/curves.png``); ``earlier``: the runs (phases) it
+    continues, drawn first, each one's steps after the one before (dotted lines mark where a phase starts)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     run = Path(run)
-    recs = read_log(run / "log.jsonl")
-    # a resumed run appends the steps after its checkpoint again: the last record of a step is the one that holds
-    train = list({r["step"]: r for r in recs if "kind" not in r and "loss" in r}.values())
-    train.sort(key=lambda r: r["step"])
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
-    if train:
-        steps, loss = [r["step"] for r in train], [r["loss"] for r in train]
+    steps, loss, pts, offset = [], [], {"val": [], "test": []}, 0
+    for phase in (*earlier, run):
+        train, splits = _series(phase)
+        steps += [offset + r["step"] for r in train]
+        loss += [r["loss"] for r in train]
+        for k, v in splits.items():
+            pts[k] += [(offset + st, p) for st, p in v]
+        if offset:
+            for ax in (a, b):
+                ax.axvline(offset, color="0.6", ls=":", lw=1)
+        offset += train[-1]["step"] if train else 0
+    if loss:
         a.plot(steps, loss, color="0.75", lw=0.8, label="loss (logged steps)")
         a.plot(steps, running_mean(loss, 20), color="C0", lw=1.5, label="running mean (20 logs)")
         a.set_yscale("log")
@@ -41,15 +58,14 @@ def plot_run(run: Path, png: Path | None = None) -> Path:
     a.set_title("training loss")
     a.legend(fontsize=8)
     for i, split in enumerate(("val", "test")):
-        pts = sorted({r["step"]: r["psnr"] for r in recs if r.get("kind") == f"{split}/mean" and "psnr" in r}.items())
-        if pts:
-            b.plot(*zip(*pts), marker="o", color=f"C{i + 1}", label=f"{split} mean PSNR")
+        if pts[split]:
+            b.plot(*zip(*pts[split]), marker="o", color=f"C{i + 1}", label=f"{split} mean PSNR")
     b.set_xlabel("step")
     b.set_ylabel("dB")
     b.set_title("scored splits (never trained on)")
     if b.lines:
         b.legend(fontsize=8)
-    fig.suptitle(run.name)
+    fig.suptitle(" -> ".join(Path(p).name for p in (*earlier, run)))
     fig.tight_layout()
     png = png or run / "curves.png"
     fig.savefig(png, dpi=110)
