@@ -2,12 +2,12 @@
 
 A method yields, per frame, (index, output (1, 3, Ho, Wo) at output_size, milliseconds). Families:
 - classical (``rtdenoise.denoise``): bilateral, svgf, asvgf, relax (``--params FILE.yaml``);
-- ``neural`` (``rtdenoise.models``): a trained checkpoint (``--model FILE.pt``, default: the committed one for the
-  sequence's scale);
+- ``neural`` (``rtdenoise.models``): a trained checkpoint (``--model FILE.pt``, default: the committed affinity
+  network, ``affinity.pt``, which serves every scale; the U-Net/KPN checkpoints are ``unet_x1.pt``, ``unet_x2.pt``);
 - ``onnx``: an exported model run by onnxruntime (``--model FILE.onnx``), carrying its state between frames;
 - ``oidn-fast|balanced|high``: Intel Open Image Denoise (+ bicubic when upscaling);
 - ``noisy``: the input itself (bicubic when upscaling), the floor every method must beat.
-A model path that does not exist but names a shipped checkpoint (``default_x1.onnx``) is read from the package
+A model path that does not exist but names a shipped checkpoint (``affinity_x1.onnx``) is read from the package
 data (:mod:`rtdenoise.app.resources`).
 """
 
@@ -36,11 +36,19 @@ OIDN = ("oidn-fast", "oidn-balanced", "oidn-high")
 METHODS = ("noisy",) + CLASSICAL + ("neural", "onnx") + OIDN
 
 
+DEFAULT_MODEL = "affinity.pt"  # the affinity filter network: one model for every scale (docs/MODELS.md)
+
+
 def default_model_path(scale: float) -> Path:
-    return CHECKPOINTS / f"default_x{scale:g}.pt"
+    """The committed network ``--method neural`` runs without ``--model``: the affinity network at every scale; a
+    ``default_x{scale}.pt`` put beside it (a model of one scale) takes precedence at that scale."""
+    own = CHECKPOINTS / f"default_x{scale:g}.pt"
+    return own if own.exists() else CHECKPOINTS / DEFAULT_MODEL
 
 
 def available_default_scales() -> list[str]:
+    if (CHECKPOINTS / DEFAULT_MODEL).exists():
+        return ["every scale"]
     return sorted(p.stem.removeprefix("default_x") for p in CHECKPOINTS.glob("default_x*.pt"))
 
 

@@ -1,7 +1,7 @@
 """Where the files the installed commands read live: package data, found with ``importlib.resources``, so a wheel
 install works outside the source tree (and an editable install reads the source tree's own files).
 
-- ``CHECKPOINTS``: the committed networks (``default_x1.pt``, ``default_x2.onnx``, ...), package data of
+- ``CHECKPOINTS``: the committed networks (``affinity.pt``, ``affinity_x1.onnx``, ``unet_x1.pt``, ...), package data of
   ``rtdenoise.models``;
 - ``CONFIGS``: the shipped configs (``data/``, ``bench/``, ``tune/``, ``train/``, ``tuned/``), package
   ``rtdenoise.configs``;
@@ -29,7 +29,7 @@ def cache_dir() -> Path:
 
 
 def shipped_model(path: str | Path) -> Path:
-    """``path`` if it exists; else the shipped checkpoint of that file name (``default_x1.onnx``,
+    """``path`` if it exists; else the shipped checkpoint of that file name (``unet_x1.onnx``,
     ``models/checkpoints/small_x1.pt``); else ``path`` unchanged (the caller reports it missing)."""
     p = Path(path)
     if p.exists():

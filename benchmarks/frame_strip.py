@@ -1,7 +1,7 @@
 """A picture of chosen frames of one sequence: rows are frames, columns reference | each method (tonemapped, PSNR).
 
     python benchmarks/frame_strip.py out/data/val96/light_switch_x1 --frames 7 8 15 \
-        --method asvgf --method neural:models/checkpoints/default_x1.pt --method asvgf+taa \
+        --method asvgf --method neural:models/checkpoints/unet_x1.pt --method asvgf+taa \
         --out docs/img/models/light_switch_x1_frames_7_8_15.png
 
 A method is NAME[+taa][:MODEL][@KEY=VALUE,...] (classical parameter overrides, values in YAML, e.g.

@@ -45,7 +45,8 @@ def test_eval_writes_per_frame_json_and_csv(tmp_path, conformance_dir):
     r = _run("eval", tmp_path / "out", "--reference", conformance_dir / "room_x1")
     assert r.returncode == 0, r.stderr
     res = json.loads((tmp_path / "out" / "metrics.json").read_text())
-    assert len(res["per_frame"]) == 4 and set(res["mean"]) == {"psnr", "ssim", "relmse", "flip", "temporal", "energy"}
+    assert len(res["per_frame"]) == 4 and set(res["mean"]) == {"psnr", "ssim", "relmse", "flip", "temporal", "energy",
+                                                           "halo_db", "edge_hue"}
     assert 10 < res["mean"]["psnr"] < 20  # 1-spp noise on this room
     rows = list(csv.DictReader(open(tmp_path / "out" / "metrics.csv")))
     assert [int(r["frame"]) for r in rows] == [0, 1, 2, 3]

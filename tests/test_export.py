@@ -85,8 +85,11 @@ def test_fp16_export_is_close_and_finite_at_extremes(model_x2, tmp_path, conform
         assert np.isfinite(y).all()
 
 
-@pytest.mark.parametrize("name, scale", [("default_x1", 1), ("default_x2", 2), ("small_x1", 1), ("base_x1", 1)])
-def test_committed_onnx_files_match_their_checkpoints_over_8_frames_at_two_resolutions(name, scale, render_sequence):
+@pytest.mark.parametrize("name, onnx_name, scale", [
+    ("affinity", "affinity_x1", 1), ("affinity", "affinity_x2", 2), ("unet_x1", "unet_x1", 1),
+    ("unet_x2", "unet_x2", 2), ("small_x1", "small_x1", 1), ("base_x1", "base_x1", 1)])
+def test_committed_onnx_files_match_their_checkpoints_over_8_frames_at_two_resolutions(name, onnx_name, scale,
+                                                                                      render_sequence):
     """Every shipped models/checkpoints/*.onnx against the committed .pt it was exported from, on real renders at
     two sizes from the one file (what an engine loads is what the benches and tables measured)."""
     from pathlib import Path
@@ -95,6 +98,7 @@ def test_committed_onnx_files_match_their_checkpoints_over_8_frames_at_two_resol
 
     ckpt = Path(__file__).resolve().parents[1] / "models" / "checkpoints"
     model = load_model(ckpt / f"{name}.pt").eval()
+    name = onnx_name
     meta = {p.key: p.value for p in onnx.load(str(ckpt / f"{name}.onnx")).metadata_props}
     assert float(meta["scale"]) == scale
     for size in [(32, 32), (48, 24)]:

@@ -70,8 +70,9 @@ def _run(venv: Path, cwd: Path, *args, timeout=600):
 
 def test_wheel_ships_the_networks_configs_and_report_assets(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
-    for need in ["rtdenoise/models/checkpoints/default_x1.pt", "rtdenoise/models/checkpoints/default_x2.pt",
-                 "rtdenoise/models/checkpoints/default_x1.onnx", "rtdenoise/app/report/template.html",
+    for need in ["rtdenoise/models/checkpoints/affinity.pt", "rtdenoise/models/checkpoints/affinity_x1.onnx",
+                 "rtdenoise/models/checkpoints/unet_x1.pt", "rtdenoise/models/checkpoints/unet_x2.pt",
+                 "rtdenoise/models/checkpoints/unet_x1.onnx", "rtdenoise/app/report/template.html",
                  "rtdenoise/app/report/report.js", "rtdenoise/app/report/package-lock.json",
                  "rtdenoise/configs/data/smoke.yaml", "rtdenoise/configs/tuned/svgf.yaml", "rtdenoise/app/cli.py"]:
         assert need in names, need
@@ -82,7 +83,7 @@ def test_installed_info_runs_outside_the_source_tree(venv, tmp_path):
     r = _run(venv, tmp_path, "info")
     assert r.returncode == 0, r.stderr[-3000:]
     line = next(ln for ln in r.stdout.splitlines() if "checkpoints" in ln)
-    assert str(venv) in line and str(ROOT) not in line and "4 .pt" in line, line
+    assert str(venv) in line and str(ROOT) not in line and "5 .pt" in line, line
     where = subprocess.run([str(venv / "bin" / "python"), "-c", "import rtdenoise; print(rtdenoise.__file__)"],
                            cwd=tmp_path, capture_output=True, text=True, check=True).stdout
     assert where.startswith(str(venv)), where
@@ -92,7 +93,7 @@ def test_installed_neural_default_denoises_outside_the_source_tree(venv, tmp_pat
     r = _run(venv, tmp_path, "denoise", conformance_dir / "room_x1", "--method", "neural", "--out", "den")
     assert r.returncode == 0, r.stderr[-3000:]
     run = json.loads((tmp_path / "den" / "run.json").read_text())
-    assert run["model"].startswith(str(venv)) and run["model"].endswith("default_x1.pt"), run["model"]
+    assert run["model"].startswith(str(venv)) and run["model"].endswith("affinity.pt"), run["model"]
     r = _run(venv, tmp_path, "eval", "den", "--reference", conformance_dir / "room_x1")
     assert r.returncode == 0, r.stderr[-3000:]
     psnr = json.loads((tmp_path / "den" / "metrics.json").read_text())["mean"]["psnr"]
@@ -103,7 +104,7 @@ def test_installed_neural_default_denoises_outside_the_source_tree(venv, tmp_pat
 
 
 def test_installed_onnx_model_named_by_its_shipped_file_name(venv, tmp_path, conformance_dir):
-    r = _run(venv, tmp_path, "denoise", conformance_dir / "room_x1", "--model", "default_x1.onnx", "--out", "onnx")
+    r = _run(venv, tmp_path, "denoise", conformance_dir / "room_x1", "--model", "affinity_x1.onnx", "--out", "onnx")
     assert r.returncode == 0, r.stderr[-3000:]
     run = json.loads((tmp_path / "onnx" / "run.json").read_text())
     assert run["method"] == "onnx" and run["model"].startswith(str(venv)), run["model"]

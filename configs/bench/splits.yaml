@@ -2,7 +2,7 @@
 # val families, 96x96) and test (configs/data/test.yaml, six held-out families, 128x128), 1x and 2x, 16 frames.
 # Neither split is trained on; test is never used for tuning or model selection. Quality rows only (no memory probe,
 # one timing pass); cost at 1280x720 comes from benchmarks/bench_affinity.py.
-#   rtdenoise bench configs/bench/splits.yaml --out out/bench_splits   (affinity: runs/affinity/model.pt)
+#   rtdenoise bench configs/bench/splits.yaml --out out/bench_splits
 sequences: [out/data/val96/diffuse_box_x1, out/data/val96/diffuse_box_x2, out/data/val96/glossy_gallery_x1,
             out/data/val96/glossy_gallery_x2, out/data/val96/mirror_glass_x1, out/data/val96/mirror_glass_x2,
             out/data/val96/small_lights_x1, out/data/val96/small_lights_x2, out/data/val96/disocclusion_x1,
@@ -22,5 +22,6 @@ methods:
   - {name: asvgf-tuned, method: asvgf, params: configs/tuned/asvgf.yaml}
   - {name: relax, method: relax}
   - {name: oidn-balanced, method: oidn-balanced}
-  - {name: neural-tiny, method: neural}
-  - {name: affinity, method: neural, model: runs/affinity/model.pt}
+  - {name: affinity, method: neural}   # the default network (models/checkpoints/affinity.pt), every scale
+  - {name: unet-tiny, method: neural, model: unet_x1.pt, scales: [1.0]}   # the U-Net/KPN
+  - {name: unet-tiny, method: neural, model: unet_x2.pt, scales: [2.0]}

@@ -17,6 +17,8 @@ methods:
   - {name: asvgf, method: asvgf}
   - {name: asvgf-tuned, method: asvgf, params: configs/tuned/asvgf.yaml}
   - {name: relax, method: relax}
-  - {name: neural-tiny, method: neural}
+  - {name: affinity, method: neural}   # the default network (models/checkpoints/affinity.pt), every scale
+  - {name: unet-tiny, method: neural, model: unet_x1.pt, scales: [1.0]}   # the U-Net/KPN
+  - {name: unet-tiny, method: neural, model: unet_x2.pt, scales: [2.0]}
   - {name: oidn-fast, method: oidn-fast}
   - {name: oidn-balanced, method: oidn-balanced}

@@ -30,10 +30,12 @@ methods:
   - {name: svgf+taa, method: svgf, taa: true}
   - {name: asvgf+taa, method: asvgf, taa: true}
   - {name: relax+taa, method: relax, taa: true}
-  - {name: neural-tiny, method: neural}
-  - {name: neural-tiny+taa, method: neural, taa: true}
-  - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x1.onnx, scales: [1.0]}
-  - {name: neural-tiny-onnx, method: onnx, model: models/checkpoints/default_x2.onnx, scales: [2.0]}
+  - {name: affinity, method: neural}   # the default network (models/checkpoints/affinity.pt), every scale
+  - {name: unet-tiny, method: neural, model: unet_x1.pt, scales: [1.0]}   # the U-Net/KPN
+  - {name: unet-tiny, method: neural, model: unet_x2.pt, scales: [2.0]}
+  - {name: affinity+taa, method: neural, taa: true}
+  - {name: unet-tiny-onnx, method: onnx, model: models/checkpoints/unet_x1.onnx, scales: [1.0]}
+  - {name: unet-tiny-onnx, method: onnx, model: models/checkpoints/unet_x2.onnx, scales: [2.0]}
   - {name: neural-small, method: neural, model: models/checkpoints/small_x1.pt, scales: [1.0]}   # 1x only (docs/MODELS.md)
   - {name: neural-small-onnx, method: onnx, model: models/checkpoints/small_x1.onnx, scales: [1.0]}
   - {name: neural-base, method: neural, model: models/checkpoints/base_x1.pt, scales: [1.0]}

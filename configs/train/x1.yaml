@@ -1,4 +1,4 @@
-# The committed default 1x model (models/checkpoints/default_x1.pt): tiny size, trained on
+# The committed default 1x model (models/checkpoints/unet_x1.pt): tiny size, trained on
 # configs/data/neural_train_x1.yaml, validated on configs/data/val96.yaml (rendered on first use).
 # Reproduce: rtdenoise train configs/train/x1.yaml   (time and machine in docs/MODELS.md)
 model: {size: tiny, scale: 1.0, output: kpn}

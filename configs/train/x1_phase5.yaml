@@ -1,4 +1,4 @@
-# Phase 5 of the tiny 1x model (the committed models/checkpoints/default_x1.pt): phase 4's recipe plus four
+# Phase 5 of the tiny 1x model (the committed models/checkpoints/unet_x1.pt): phase 4's recipe plus four
 # more light-switch sequences (configs/data/neural_train_x1_switch.yaml, switches at frames 3-5), so that about a
 # quarter of the clips hold a lighting change: phases 1-4 saw one such sequence in 18 and kept a ghost of the old
 # light for several frames after a switch (docs/MODELS.md).

@@ -1,4 +1,4 @@
-# The committed default 2x model (models/checkpoints/default_x2.pt): tiny size, trained on
+# The committed default 2x model (models/checkpoints/unet_x2.pt): tiny size, trained on
 # configs/data/neural_train_x2.yaml, validated on configs/data/val96.yaml (rendered on first use).
 # Reproduce: rtdenoise train configs/train/x2.yaml   (time and machine in docs/MODELS.md)
 model: {size: tiny, scale: 2.0, output: kpn}
