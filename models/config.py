@@ -69,6 +69,9 @@ class AffinityConfig(Strict):
     emission_surface_motion: float = Field(1e9, ge=0.0, le=1e9, description="the filters' per-surface emission read "
                                            "of moving pixels; the network passes no geometry to it, so every pixel "
                                            "is read as a static one whatever this is")
+    emission_sample_hold: bool = Field(True, description="upscaling: each output pixel holds the emission of the "
+                                       "last sample inside it (read with the nearest emitter's motion, clamped to "
+                                       "this frame's 3x3 min/max); false: blended as the albedo")
     albedo_eps: float = Field(1e-3, gt=0.0, description="demodulation floor max(albedo, eps)")
     max_radiance: float = Field(65504.0, gt=1.0, description="input radiance ceiling (fireflies, +Inf)")
 

@@ -7,6 +7,13 @@ a ~3 px emitter and a moving camera.
   edges) loses the emitter's light frame after frame;
 - the emission box is the 3x3 min/max: a pixel whose own sample missed a bright emitter that its neighbours hit
   keeps its history.
+
+Upscaling (docs/DENOISERS.md "Emission of sub-pixel emitters at 2x"), on a small glass_shelf render at 2x (48x48 -> 96x96):
+
+- every temporal method's energy lies in [0.95, 1.07] and above the blended emission's (``emission_sample_hold``
+  false), which reads the emitter's history with the wall's motion and clamps it away;
+- a sample that lands inside an output pixel replaces its held emission (a blend brings back a tenth);
+- the pixels around a small emitter follow the emitter's motion, not the wall's.
 """
 
 from __future__ import annotations
@@ -15,7 +22,9 @@ import pytest
 import torch
 
 from rtdenoise.app.methods import run_method
-from rtdenoise.denoise.common.modulation import EmissionHistory, supersample_factors
+from rtdenoise.denoise.common.modulation import (EmissionHistory, emitter_motion, hold_emission, reconstruct_at_output,
+                                                 samples_inside, supersample_factors)
+from rtdenoise.denoise.common.upsample import size_ratio
 from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.sequence import Sequence
 
@@ -55,3 +64,45 @@ def test_emission_box_keeps_a_missed_sample_of_a_bright_emitter():
     sigma, _ = supersample_factors(factors, previous, None, one, one, 0.1, 1.0, EmissionHistory(False, 1e9))
     assert float(minmax[0, 3, 2, 2]) == pytest.approx(450.0 * 8 / 9, rel=1e-5)  # count 9: a = 1/9 toward this 0
     assert float(sigma[0, 3, 2, 2]) < 0.75 * float(minmax[0, 3, 2, 2])  # clamped to ~320 first
+
+
+@pytest.fixture(scope="module")
+def glass_x2(render_sequence):
+    return Sequence(render_sequence("glass_shelf", frames=8, output_size=(96, 96), scale=2, reference_spp=64))
+
+
+@pytest.mark.parametrize("method", TEMPORAL)
+def test_temporal_filters_keep_the_energy_of_a_small_emitter_at_2x(method, glass_x2):
+    """48x48 -> 96x96 (the test set's size): the emitter is about an input pixel wide. Measured 1.03-1.05, blended
+    as the albedo 0.80-0.83 (smaller renders make it sub-pixel, where no spatial box helps: docs/DENOISERS.md)."""
+    e, blended = energy(method, glass_x2), energy(method, glass_x2, {"emission_sample_hold": False})
+    assert 0.95 <= e <= 1.07 and e > blended + 0.1, f"{method}: energy {e:.3f}, blended emission {blended:.3f}"
+
+
+def test_a_sample_inside_an_output_pixel_replaces_its_held_emission():
+    """A 1x1 (input) emitter at 400 whose history was clamped to 0 by a frame that missed it: this frame's sample
+    hits it and lands inside output pixel (2, 2), which holds 400 at once; its neighbours keep their 0."""
+    emission = torch.zeros(1, 3, 4, 4)
+    emission[..., 1, 1] = 400.0
+    hit = torch.ones(1, 1, 4, 4)
+    jitter = torch.tensor([[-0.25, -0.25]])  # sample (1, 1) at (1.25, 1.25) input px: output pixel (2, 2)
+    inside = samples_inside((8, 8), jitter, emission)
+    assert float(inside.sum()) == 16 and float(inside[0, 0, 2, 2]) == 1
+    now, _, index = reconstruct_at_output(emission, (8, 8), jitter)
+    sample = emission.flatten(2).gather(2, index.expand(1, 3, -1)).view(1, 3, 8, 8)
+    held = hold_emission(emission, hit, torch.zeros(1, 3, 8, 8), torch.zeros(1, 2, 4, 4), torch.ones(1, 1, 8, 8),
+                         now, sample, inside, index, (8, 8), size_ratio((8, 8), (4, 4), emission))
+    assert float(held[0, 0, 2, 2]) == pytest.approx(400.0)
+    assert float(held[0, 0, 2, 3]) == 0.0 and float(held[0, 0, 3, 2]) == 0.0
+
+
+def test_pixels_around_a_small_emitter_follow_its_motion():
+    """The emitter at (2, 2) moves by (3, 0) px, the wall by (1, 0): its 3x3 takes the emitter's, the rest the wall's."""
+    emission = torch.zeros(1, 3, 6, 6)
+    emission[..., 2, 2] = 50.0
+    motion = torch.zeros(1, 2, 6, 6)
+    motion[:, 0] = 1.0
+    motion[:, 0, 2, 2] = 3.0
+    m = emitter_motion(emission, torch.ones(1, 1, 6, 6), motion)
+    assert torch.equal(m[0, 0, 1:4, 1:4], torch.full((3, 3), 3.0))
+    assert float(m[0, 0, 4:, :].max()) == 1.0 and float(m[0, 0, :, 4:].max()) == 1.0

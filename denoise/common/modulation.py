@@ -48,6 +48,13 @@ TAAU's fit of a Blackman-Harris window), and blends them in with that weight, so
 output pixel gathers its own footprint; the denoised illumination (smooth: no texture) is upsampled and
 multiplied in at output size. The background is one more factor (albedo 0, "emission" = the colour seen), so
 silhouettes are supersampled as well.
+
+Near a small emitter (at most two emitting samples in the 3x3) the emission at output size is held instead of
+blended (``emission_sample_hold``, :func:`hold_emission`; docs/DENOISERS.md "Emission of sub-pixel emitters at
+2x"): a sample inside the output pixel replaces it, elsewhere its history is kept, read with the emitter's motion
+(the wall's drags it off the emitter) and clamped to this frame's 3x3 min/max. Blended, a lamp smaller than an
+input pixel is clamped to 0 by every frame that misses it and comes back a tenth per hit (small_lights_x2 lost a
+third of its light; glass_shelf_x2 a fifth, through the wall's motion).
 """
 
 from __future__ import annotations
@@ -66,7 +73,7 @@ from .inputs import output_size
 from . import precision
 from .reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
 from .state import select_history
-from .taps import Padded, box_bounds, box_clamp, box_mean
+from .taps import Padded, box_bounds, box_clamp, box_mean, box_sum
 from .upsample import size_ratio, to_output_size, upscales
 
 
@@ -130,6 +137,10 @@ def _rgb(x: Tensor) -> Tensor:
     return torch.cat([ycocg_to_rgb(t) for t in x.split(3, 1)], 1)
 
 
+# the emission is held (:func:`hold_emission`) where the nearest sample's 3x3 has at most this many emitting
+# samples: an emitter about an input pixel wide or smaller; 1 missed glass_shelf_x2's emitter (SVGF energy 0.81),
+# 4 reached a large light's rim (diffuse box -0.5 dB; docs/DENOISERS.md "Emission of sub-pixel emitters at 2x")
+HOLD_MAX_EMITTING = 2.0
 MAX_COUNT = 1024.0  # the count only sets alpha = 1 / n until 1 / n < factor_alpha: any cap above 1 / 0.01 is exact
 
 
@@ -218,6 +229,57 @@ def box_min_max(x: Tensor, hit: Tensor) -> tuple[Tensor, Tensor]:
     return torch.minimum(lo, x), torch.maximum(hi, x)
 
 
+def hold_emission(emission: Tensor, hit: Tensor, previous: Tensor, motion: Tensor, keep: Tensor, start: Tensor,
+                  sample: Tensor, inside: Tensor, index: Tensor, out_size: tuple[int, int], scale: Tensor) -> Tensor:
+    """The emission at output size (B, 3, Ho, Wo) held per output pixel (docs/DENOISERS.md "Emission of
+    sub-pixel emitters at 2x"): the sample that falls inside the pixel replaces its history, which elsewhere is
+    kept, read with the motion of the brightest emitter in the nearest sample's 3x3 (:func:`emitter_motion`) and
+    clamped to the min/max of that 3x3's emission (``emission`` (B, 3, H, W): the colour seen on the
+    background, ``hit`` (B, 1, H, W) at input size; ``previous`` (B, 3, Ho, Wo) the last held emission, ``motion`` (B, 2, H, W) input px, ``keep``
+    (B, 1, Ho, Wo) the history's confidence, ``start`` the fresh start where there is none; ``sample`` the nearest
+    sample's emission at each output pixel and ``inside`` (B, 1, Ho, Wo) where it lies inside the pixel
+    (:func:`samples_inside`); ``index`` the nearest sample's flat index (:func:`reconstruct_at_output`)).
+
+    Blending a 1-spp frame into the history as the factors are (alpha ~0.1 of a weight ~0.34 on average) cannot
+    keep an emitter smaller than an input pixel: every frame whose samples all miss it clamps its history to
+    the wall's 0, and the next hit brings back a tenth. A held sample is the pixel's own area average in
+    expectation (the reference's), and sharp: no 3x3 kernel spreads a 400x bright lamp over its neighbours.
+    """
+    warped, _ = warp_previous_output(previous, _gather(emitter_motion(emission, hit, motion), index, out_size), scale,
+                                     mode="bilinear")
+    # the box of every sample that ``start`` mixes (the background's colour too), so a static view is a fixed point
+    lo, hi = (_gather(t, index, out_size) for t in box_min_max(emission, torch.ones_like(hit)))
+    return lerp(lerp(start, torch.minimum(torch.maximum(warped, lo), hi), keep), sample, inside)
+
+
+def emitter_motion(emission: Tensor, hit: Tensor, motion: Tensor) -> Tensor:
+    """Per input pixel, the motion (B, 2, H, W) of the brightest emitting surface sample of its 3x3 (its own
+    where none emits): the pixels around a small emitter follow it, not the wall behind it (UE4 TAA's
+    closest-depth dilation, by emission)."""
+    lum = torch.where(hit > 0, emission.amax(1, keepdim=True), torch.zeros_like(hit))
+    offsets = [(0, 0)] + [(dx, dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if (dx, dy) != (0, 0)]
+    pad_l, pad_m = Padded(lum, 1), Padded(motion, 1)
+    lums = torch.stack([pad_l.tap(dx, dy) for dx, dy in offsets])  # (9, B, 1, H, W), the pixel itself first
+    best = lums.argmax(0, keepdim=True)  # ties (no emitter: all 0) take the first, the pixel itself
+    motions = torch.stack([pad_m.tap(dx, dy) for dx, dy in offsets])
+    return motions.gather(0, best.expand(1, -1, 2, -1, -1))[0]
+
+
+def samples_inside(out_size: tuple[int, int], jitter: Tensor | None, like: Tensor) -> Tensor:
+    """(B, 1, Ho, Wo): 1 where this frame's nearest sample (input pixel i at i + 0.5 + jitter) lies inside the
+    output pixel, 0 elsewhere (at 2x one output pixel in four)."""
+    b, _, h, w = like.shape
+    wo, ho = out_size
+    j = torch.zeros(b, 2, dtype=like.dtype, device=like.device) if jitter is None else jitter.to(like)
+    axes = []
+    for n_in, n_out, a in ((w, wo, 0), (h, ho, 1)):
+        s = n_out / n_in
+        q = (torch.arange(n_out, dtype=like.dtype, device=like.device) + 0.5) / s - j[:, a].view(-1, 1)
+        d = (q - torch.floor(q).clamp(0, n_in - 1) - 0.5) * s  # the sample's offset from the centre, output px
+        axes.append((d.abs() < 0.5).to(like.dtype))
+    return axes[1].view(b, 1, ho, 1) * axes[0].view(b, 1, 1, wo)
+
+
 def reconstruct_at_output(x: Tensor, out_size: tuple[int, int], jitter: Tensor | None
                           ) -> tuple[Tensor, Tensor, Tensor]:
     """This frame's samples of ``x`` (B, C, H, W) at each output pixel of ``out_size`` (W, H), TAAU-style.
@@ -271,8 +333,8 @@ def accumulates_at_output(params, like: Tensor, out_size: tuple[int, int] | None
 def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor,
                         hit: Tensor, eps: float, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
                         jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma,
-                        history_ok: Tensor | None = None, illumination_jitter: Tensor | None = None
-                        ) -> tuple[Tensor, Tensor]:
+                        history_ok: Tensor | None = None, illumination_jitter: Tensor | None = None,
+                        emission_hold: bool = False) -> tuple[Tensor, Tensor]:
     """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
     docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
 
@@ -284,6 +346,9 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     ``history_ok`` (B, 1, 1, 1) bool, the branch-free form: ``previous`` always has the state's shape and is
     used where ``history_ok``; elsewhere the result is the fresh start's. ``illumination_jitter``: where the
     illuminations' pixels sit (None: at this frame's samples, ``jitter``; zero: at the pixel centres).
+    ``emission_hold``: on surfaces near a small emitter (at most ``HOLD_MAX_EMITTING`` emitting samples in the
+    nearest sample's 3x3) the emission is held per output pixel (:func:`hold_emission`) instead of blended as
+    the factors are.
     """
     zero = torch.zeros_like(color)
     cur = torch.cat([torch.where(hit > 0, f.clamp_min(eps), zero) for f in factors]
@@ -291,8 +356,15 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     b, c, h, w = cur.shape
     wo, ho = out_size
     now, weight, index = reconstruct_at_output(cur, out_size, jitter)
+    start, e = now, slice(c - 3, c)  # the fresh start; e: the emission (the colour seen on the background)
+    if emission_hold:
+        # small emitters only: a large light's rim keeps the blend's area average (held: one sample, aliased)
+        lit = torch.where(hit > 0, (cur[:, e].amax(1, keepdim=True) > 0).to(cur.dtype), torch.zeros_like(hit))
+        small = (_gather(box_sum(lit, 1), index, out_size) <= HOLD_MAX_EMITTING) & (_gather(hit, index, out_size) > 0)
+        inside, sample = samples_inside(out_size, jitter, cur), _gather(cur[:, e], index, out_size)
+        start = torch.cat([now[:, :c - 3], torch.where(small, lerp(now[:, e], sample, inside), now[:, e])], 1)
     if previous is None or (history_ok is None and tuple(previous.shape[1:]) != (c + 1, ho, wo)):
-        acc, n = now, weight
+        acc, n = start, weight
     else:
         m = torch.zeros_like(cur[:, :2]) if motion is None else finite_motion(motion.to(cur.dtype))
         scale = size_ratio((wo, ho), (w, h), cur)
@@ -306,10 +378,14 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
                                   _gather(hi, index, out_size)))
         a = torch.maximum(weight / n.clamp_min(1e-6), alpha * weight)
         acc = prev + a * (now - prev)
+        if emission_hold:
+            held = hold_emission(cur[:, e], hit, previous[:, e].to(cur.dtype), m, keep, start[:, e], sample, inside,
+                                 index, out_size, scale)
+            acc = torch.cat([acc[:, :c - 3], torch.where(small, held, acc[:, e])], 1)
         if history_ok is not None:
-            acc, n = select_history(history_ok, acc, now), select_history(history_ok, n, weight)
+            acc, n = select_history(history_ok, acc, start), select_history(history_ok, n, weight)
     k = len(illuminations)
-    out = acc[:, 3 * k: 3 * k + 3]
+    out = acc[:, e]
     for j, illum in enumerate(illuminations):
         # background illumination is the colour seen: take the surface's neighbours' so a silhouette does not mix it in
         filled = torch.where(hit > 0, illum, box_mean(illum, 1, hit))
@@ -346,7 +422,8 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
     if supersample and params.factors_at_output and upscales(color, size):
         return remodulate_at_output(filtered, factors, emission, color, hit, eps, previous, frame.motion, confidence,
                                    frame.jitter, size, params.factor_alpha, params.factor_box_sigma, history_ok,
-                                   illumination_jitter=jitter)
+                                   illumination_jitter=jitter,
+                                   emission_hold=bool(getattr(params, "emission_sample_hold", False)))
     state = None
     if supersample:
         current = torch.cat(list(factors) + ([] if emission is None else [emission]), 1)

@@ -105,6 +105,12 @@ class RelaxParams(ParamsBase):
                                              "bilinearly across edges (1e9: never, the earlier form)",
                                              "this project (docs/DENOISERS.md 'Emission history of small and "
                                              "moving emitters')", (0.0, 1e9))
+    emission_sample_hold: bool = setting(True, "upscaling (factors at output size): each output pixel holds the "
+                                         "emission of the last sample inside it, its history read with the motion "
+                                         "of the nearest bright emitter and clamped to this frame's 3x3 min/max "
+                                         "(false: blended and clamped as the albedo, which loses an emitter "
+                                         "smaller than an input pixel)", "this project (docs/DENOISERS.md "
+                                         "'Emission of sub-pixel emitters at 2x')")
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
     history_at_sample: bool = setting(False, "read the history where the geometry is read, at this pixel's jittered "

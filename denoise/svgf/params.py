@@ -64,6 +64,12 @@ class SVGFParams(ParamsBase):
                                              "bilinearly across edges (1e9: never, the earlier form)",
                                              "this project (docs/DENOISERS.md 'Emission history of small and "
                                              "moving emitters')", (0.0, 1e9))
+    emission_sample_hold: bool = setting(True, "upscaling (factors at output size): each output pixel holds the "
+                                         "emission of the last sample inside it, its history read with the motion "
+                                         "of the nearest bright emitter and clamped to this frame's 3x3 min/max "
+                                         "(false: blended and clamped as the albedo, which loses an emitter "
+                                         "smaller than an input pixel)", "this project (docs/DENOISERS.md "
+                                         "'Emission of sub-pixel emitters at 2x')")
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))
