@@ -22,13 +22,13 @@ def test_tiny_bench_holds_every_method_with_finite_numbers(tmp_path, conformance
                                                           "params": ROOT / "configs/tuned/svgf.yaml"}))
     doc = bench(cfg, tmp_path)
     got = json.loads((tmp_path / "results.json").read_text())["sequences"]["room_x1"]["methods"]
-    assert set(got) == {m.name for m in cfg.methods}  # neural included: the committed 1x default applies
+    assert set(got) == {m.name for m in cfg.methods}  # neural included: the committed default serves every scale
     for name, r in got.items():
         for k in ("psnr", "ssim", "relmse", "flip", "temporal"):
             assert math.isfinite(r["mean"][k]), (name, k)
         assert r["ms_per_frame_median"] > 0 and len(r["ms_per_frame"]) == 4
         assert r["peak_mib"] is not None and r["peak_mib"] >= 0
-    assert got["neural"]["macs_per_px"] == pytest.approx(21456, rel=0.01)  # the committed tiny 1x model (emission input)
+    assert got["neural"]["macs_per_px"] == pytest.approx(19385, rel=0.01)  # the committed affinity network at 1x
     assert got["svgf"]["mean"]["psnr"] > got["noisy"]["mean"]["psnr"] + 5
     assert "taa" in got["svgf+taa"]["desc"] and "taa" not in got["svgf"]["desc"]
     assert got["svgf+taa"]["per_frame"][0]["psnr"] == pytest.approx(got["svgf"]["per_frame"][0]["psnr"])  # no history yet
