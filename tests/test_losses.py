@@ -265,7 +265,7 @@ def test_loss_config_defaults_are_flip_and_the_motion_compensated_form():
 @pytest.mark.parametrize("kind,form", [("flip", "motion_compensated"), ("random_features", "dssim")])
 def test_denoise_loss_is_zero_for_identical_frames_and_the_weighted_sum_of_its_terms_otherwise(room, kind, form):
     config = LossConfig(perceptual_kind=kind, temporal_form=form,
-                        l1_weight=1.0, temporal_weight=0.5, perceptual_weight=0.3)
+                        l1_weight=1.0, temporal_weight=0.5, perceptual_weight=0.3, energy_weight=0.2)
     loss = DenoiseLoss(config)
     ref0, ref1 = room["ref"][0], room["ref"][1]
     total, terms = loss(ref1, ref1, ref1, ref1)
@@ -274,7 +274,7 @@ def test_denoise_loss_is_zero_for_identical_frames_and_the_weighted_sum_of_its_t
     out = room["noisy"][1].clone().requires_grad_(True)
     total, terms = loss(out, ref1, room["noisy"][0], ref0)
     assert all(v.item() > 0 for v in terms.values())
-    expected = 1.0 * terms["l1"] + 0.5 * terms["temporal"] + 0.3 * terms["perceptual"]
+    expected = 1.0 * terms["l1"] + 0.5 * terms["temporal"] + 0.3 * terms["perceptual"] + 0.2 * terms["energy"]
     assert math.isclose(total.item(), expected.item(), rel_tol=1e-6)
     total.backward()
     assert torch.isfinite(out.grad).all() and out.grad.abs().sum() > 0
