@@ -117,7 +117,9 @@ def ensure_data(cfg) -> None:
     """Render the configured data sets whose sequences are missing (deterministic: config + seeds rebuild them)."""
     from rtdenoise.data_gen.missing import render_missing
 
-    render_missing(cfg.data.renders, list(cfg.data.train) + list(cfg.data.val) + list(cfg.data.test))
+    # tune's data section has train and val only
+    scored = list(cfg.data.val) + list(getattr(cfg.data, "test", []))
+    render_missing(cfg.data.renders, list(cfg.data.train) + scored)
 
 
 def init_state(init: RecurrentDenoiser | affinity.AffinityDenoiser, target: ModelConfig | AffinityConfig,
