@@ -29,6 +29,35 @@ def setting(default: Any, doc: str, source: str, range: tuple | None = None):
                                             "default": default})
 
 
+# The remodulation settings every temporal filter has (read by denoise/common/modulation.py): one definition, a
+# fresh dataclass field per class.
+
+def factors_at_output_setting():
+    return setting(True, "upscaling: accumulate the supersampled factors at output size (TAAU-style: this frame's "
+                   "3x3 samples by distance) and remodulate there; false: at input size, then the bicubic upsample "
+                   "of the colour", "this project (denoise/common/modulation.py)")
+
+
+def emission_minmax_box_setting():
+    return setting(True, "the supersampled emission's history is clamped to the 3x3 min/max of this frame's "
+                   "emission (false: the albedo's mean +- factor_box_sigma box, which clamps a small bright emitter "
+                   "down)", "this project (docs/DENOISERS.md 'Emission history of small and moving emitters')")
+
+
+def emission_surface_motion_setting():
+    return setting(2.0, "pixels moving this far (input px) or more read their emission history per surface (object "
+                   "id and depth tested taps) instead of bilinearly across edges (1e9: never)",
+                   "this project (docs/DENOISERS.md 'Emission history of small and moving emitters')", (0.0, 1e9))
+
+
+def emission_sample_hold_setting():
+    return setting(True, "upscaling (factors at output size): each output pixel holds the emission of the last "
+                   "sample inside it, its history read with the motion of the nearest bright emitter and clamped "
+                   "to this frame's 3x3 min/max (false: blended and clamped as the albedo, which loses an emitter "
+                   "smaller than an input pixel)",
+                   "this project (docs/DENOISERS.md 'Emission of sub-pixel emitters at 2x')")
+
+
 class ParamsError(ValueError):
     pass
 

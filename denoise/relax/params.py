@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 from torch import Tensor
 
-from ..common.params import ParamsBase, knob, setting
+from ..common.params import (ParamsBase, emission_minmax_box_setting, emission_sample_hold_setting,
+                             emission_surface_motion_setting, factors_at_output_setting, knob, setting)
 from ..common.reproject import PrevGeometry
 from ..common.state import carried, nested, validity
 
@@ -91,26 +92,10 @@ class RelaxParams(ParamsBase):
     supersample_factors: bool = setting(True, "remodulate with the factors and emission accumulated over frames "
                                         "(their pixel-area average under jitter) instead of this frame's sample",
                                         "this project (NRD: this frame's, set false)")
-    factors_at_output: bool = setting(True, "upscaling: accumulate the supersampled factors at output size "
-                                      "(TAAU-style: this frame's 3x3 samples by distance) and remodulate there; "
-                                      "false: at input size, then the bicubic upsample of the colour",
-                                      "this project (denoise/common/modulation.py)")
-    emission_minmax_box: bool = setting(True, "the supersampled emission's history is clamped to the 3x3 min/max of "
-                                        "this frame's emission (false: the albedo's mean +- factor_box_sigma box, "
-                                        "which clamps a small bright emitter down)",
-                                        "this project (docs/DENOISERS.md 'Emission history of small and moving "
-                                        "emitters')")
-    emission_surface_motion: float = setting(2.0, "pixels moving this far (input px) or more read their emission "
-                                             "history per surface (object id and depth tested taps) instead of "
-                                             "bilinearly across edges (1e9: never, the earlier form)",
-                                             "this project (docs/DENOISERS.md 'Emission history of small and "
-                                             "moving emitters')", (0.0, 1e9))
-    emission_sample_hold: bool = setting(True, "upscaling (factors at output size): each output pixel holds the "
-                                         "emission of the last sample inside it, its history read with the motion "
-                                         "of the nearest bright emitter and clamped to this frame's 3x3 min/max "
-                                         "(false: blended and clamped as the albedo, which loses an emitter "
-                                         "smaller than an input pixel)", "this project (docs/DENOISERS.md "
-                                         "'Emission of sub-pixel emitters at 2x')")
+    factors_at_output: bool = factors_at_output_setting()
+    emission_minmax_box: bool = emission_minmax_box_setting()
+    emission_surface_motion: float = emission_surface_motion_setting()
+    emission_sample_hold: bool = emission_sample_hold_setting()
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
     history_at_sample: bool = setting(False, "read the history where the geometry is read, at this pixel's jittered "
