@@ -21,7 +21,7 @@ from torch import Tensor, nn
 import rtdenoise
 from rtdenoise.denoise.common.state import flatten, layout, unflatten
 from rtdenoise.frame import Frame
-from rtdenoise.models.affinity import CHANNELS, AffinityDenoiser, AffinityState
+from rtdenoise.models.affinity import CHANNELS, GRADIENT_CHANNELS, AffinityDenoiser, AffinityState
 
 from .onnx_filters import _basic_optimise, _dims, _restore_inputs, _trace_export, image_axes
 from .onnx_network import EXPORT_FORMAT, EXPORT_VERSION, config_hash
@@ -36,7 +36,7 @@ class AffinityStep(nn.Module):
         if int(scale) != scale or scale < 1:
             raise ValueError(f"scale must be a whole number >= 1 (got {scale})")
         self.model, self.scale = model, int(scale)
-        self.frames = list(CHANNELS)
+        self.frames = list(CHANNELS) + (list(GRADIENT_CHANNELS) if model.cfg.gradient_input else [])
         self.layout = layout(AffinityState, model.cfg, upscaled=self.scale != 1)
         self.state = list(self.layout)
 
@@ -64,7 +64,8 @@ class AffinityStep(nn.Module):
 def example_inputs(step: AffinityStep, w: int, h: int, dtype=torch.float32) -> tuple[Tensor, ...]:
     """A plausible frame (random buffers on a plane at depth 1-2) and the reset history, in input order."""
     g = torch.Generator().manual_seed(0)
-    sizes = {"color": 3, "albedo": 3, "specular_albedo": 3, "emission": 3, "normal": 3, "depth": 1, "motion": 2}
+    sizes = {"color": 3, "albedo": 3, "specular_albedo": 3, "emission": 3, "normal": 3, "depth": 1, "motion": 2,
+             "reshade": 3}
     t = {n: torch.rand(1, sizes[n], h, w, generator=g) for n in step.frames}
     t["depth"] = t["depth"] + 1.0
     t["normal"] = torch.nn.functional.normalize(t["normal"] + 0.5, dim=1)

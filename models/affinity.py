@@ -3,7 +3,9 @@ Features"): a small U-Net drives the project's filters. Drawn in the order of :m
 
     demodulate (denoise.common.modulation)  L = (colour - emission) / albedo at input size
     reproject (denoise.common.reproject)    H, c = previous history read with the depth / normal tests; h = length
-    U-Net (input size, 2 levels)            [log L | log H | c | 1/h | albedo | normal | depth] -> per pixel:
+    gradients (gradient_input)              A-SVGF's lambda from ``reshade`` (denoise/asvgf/gradients.py), read
+                                            with the history: h <- h (1 - lambda)^10, alpha0 <- lerp(alpha0, 1, lambda)
+    U-Net (input size, 2 levels)            [log L | log H | c | 1/h | albedo | normal | depth (| lambda)] -> per pixel:
                                             features f_k (D per level k), bandwidths b_k, centre weights w_k,
                                             temporal bandwidth b_t and spread s_t, blend offset d
     temporal kernel                         H' = sum_q k_q a_q H_q / sum_q k_q a_q over 3x3 q, a_q = c_q s_t
@@ -41,8 +43,9 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
+from rtdenoise.denoise.asvgf.gradients import antilag_lambda, filter_gradients, sample_gradients, to_full_res
 from rtdenoise.denoise.common.atrous import B3_SPLINE, GAUSS3_VARIANCE
-from rtdenoise.denoise.common.color import luminance
+from rtdenoise.denoise.common.color import luminance, sanitize_radiance
 from rtdenoise.denoise.common.modulation import demodulate, remodulate
 from rtdenoise.denoise.common.precision import storer
 from rtdenoise.denoise.common.reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
@@ -54,11 +57,17 @@ from .blocks import ConvReLU, concat
 from .config import AffinityConfig
 
 CHANNELS = ("color", "albedo", "specular_albedo", "emission", "normal", "depth", "motion")
-CNN_INPUTS = 15  # log L 3, log H 3, c 1, 1/h 1, albedo 3, normal 3, depth 1
+GRADIENT_CHANNELS = ("reshade",)  # read when ``gradient_input`` (optional: lambda is 0 without it)
+CNN_INPUTS = 15  # log L 3, log H 3, c 1, 1/h 1, albedo 3, normal 3, depth 1 (+ lambda 1 with gradient_input)
 GUIDE = 5  # normal 3, depth 1, log luminance 1
 GUIDE_SCALE = (8.0, 8.0, 8.0, 2.0, 0.0)  # the prior's feature scales (module docstring)
 LUMINANCE_FLOOR = 0.05  # the luminance guide log(1 + lum / 0.05): relative differences above 0.05
 TEMPORAL_SPREAD_INIT = -4.0
+# the temporal gradients (gradient_input): A-SVGF's defaults (denoise/asvgf/params.py), fixed, not learnt
+GRADIENT_ITERATIONS = 3
+GRADIENT_SIGMA_N = 128.0
+GRADIENT_TOLERANCE = 0.0
+HISTORY_SHRINK_POWER = 10.0  # h (1 - lambda)^10 (Q2RTX asvgf_temporal)
 OPEN_LEVELS = 2  # untrained, levels from this one on start closed: centre weight exp(4) = 55 (nearly identity)
 CLOSED_CENTRE = 4.0  # sigmoid(-4) = 0.018: the untrained temporal kernel is nearly plain reprojection
 
@@ -78,6 +87,8 @@ class AffinityState:
         ("B", 7, "H", "W"), "supersampled remodulation factors (denoise/common/modulation.py): albedo 0:3, emission "
         "3:6, count 6:7; at output size when upscaling (factors_at_output)", only_if="supersample_factors",
         at_output="factors_at_output", default=None)
+    luminance: Tensor | None = carried(("B", 1, "H", "W"), "luminance of last frame's sanitised noisy colour (the "
+                                       "temporal gradients' baseline)", only_if="gradient_input", default=None)
     valid: Tensor | None = validity()
 
     def detach(self) -> "AffinityState":
@@ -93,7 +104,8 @@ class AffinityState:
         z = lambda c, hh, ww: like.new_zeros(batch, c, hh, ww)  # noqa: E731
         return AffinityState(z(3, h, w), z(1, h, w), z(1, h, w), z(3, h, w), z(1, h, w),
                              torch.zeros(batch, 2, dtype=torch.float32, device=like.device),
-                             z(7, fh, fw) if cfg.supersample_factors else None, like.new_zeros(batch, 1, 1, 1))
+                             z(7, fh, fw) if cfg.supersample_factors else None,
+                             z(1, h, w) if cfg.gradient_input else None, like.new_zeros(batch, 1, 1, 1))
 
 
 def tap_kernel(taps: int) -> tuple[float, ...]:
@@ -171,7 +183,7 @@ class AffinityDenoiser(nn.Module):
     def __init__(self, cfg: AffinityConfig):
         super().__init__()
         self.cfg = cfg
-        self.unet = UNet(CNN_INPUTS, cfg.width)
+        self.unet = UNet(CNN_INPUTS + int(cfg.gradient_input), cfg.width)
         k, d = cfg.levels, cfg.feature_dims
         # head outputs: features k*d | bandwidths k | centre weights k | temporal bandwidth, spread, blend offset
         self.n_out = k * d + 2 * k + 3
@@ -217,12 +229,17 @@ class AffinityDenoiser(nn.Module):
         prev_geometry = PrevGeometry(prev(state.depth), prev(state.normal), prev(state.hit), prev(state.jitter))
         motion = frame.motion if frame.motion is not None else torch.zeros_like(demod.color[:, :2])
         coords = previous_coords(motion, frame.jitter, prev_geometry.jitter).to(dtype)
-        packed = concat(prev(state.illumination), prev(state.history))
-        hist, conf = reproject(coords, guide, prev_geometry, packed, ReprojectConfig())
+        packed = [prev(state.illumination), prev(state.history)]
+        if cfg.gradient_input:
+            packed.append(self._lambda_prev(frame, prev(state.luminance), prev_geometry))
+        hist, conf = reproject(coords, guide, prev_geometry, concat(*packed), ReprojectConfig())
         conf = select_history(ok, conf, torch.zeros_like(conf))
         hist = select_history(ok, hist, torch.zeros_like(hist))
-        hist_illum, hist_len = hist[:, :3], hist[:, 3:4]
-        length = conf * torch.clamp(hist_len.clamp_min(0) + 1, max=float(cfg.max_history)) + (1 - conf)
+        hist_illum, hist_len = hist[:, :3], hist[:, 3:4].clamp_min(0)
+        antilag = hist[:, 4:5].clamp(0, 1) * conf if cfg.gradient_input else None
+        if antilag is not None:  # A-SVGF's history shrink (denoise/svgf/reproject.py temporal_accumulate)
+            hist_len = hist_len * (1 - antilag) ** HISTORY_SHRINK_POWER
+        length = conf * torch.clamp(hist_len + 1, max=float(cfg.max_history)) + (1 - conf)
 
         # the U-Net and its head
         illum = demod.illumination
@@ -230,7 +247,8 @@ class AffinityDenoiser(nn.Module):
         lum = luminance(torch.where(conf > 0, hist_illum, illum)).clamp_min(0)
         guide_features = concat(guide.normal, z, torch.log1p(lum / LUMINANCE_FLOOR))
         x = concat(torch.log1p(illum), torch.log1p(hist_illum.clamp_min(0)), conf, 1 / length,
-                   torch.where(guide.hit > 0, demod.factor, torch.zeros_like(demod.factor)), guide.normal, z)
+                   torch.where(guide.hit > 0, demod.factor, torch.zeros_like(demod.factor)), guide.normal, z,
+                   *([] if antilag is None else [antilag]))
         wdtype = self.head.weight.dtype
         y = self.head(concat(self.unet(x.to(wdtype)), guide_features.to(wdtype))).to(dtype)
         y = torch.nan_to_num(y, nan=0.0, posinf=0.0, neginf=0.0)
@@ -244,6 +262,8 @@ class AffinityDenoiser(nn.Module):
         history = temporal_kernel(hist_illum, conf, features[0], torch.exp(t_bandwidth.clamp(-8, 8)),
                                   torch.sigmoid(t_spread))
         alpha0 = torch.maximum(1 / length, torch.full_like(length, cfg.alpha_min))
+        if antilag is not None:  # A-SVGF's alpha (1 - lambda) alpha + lambda
+            alpha0 = alpha0 + antilag * (1 - alpha0)
         alpha = alpha0 ** torch.exp(blend.clamp(-4, 4))  # alpha0 = 1 (no history) stays 1
         temporal = history + alpha * (illum - history)
 
@@ -262,8 +282,20 @@ class AffinityDenoiser(nn.Module):
         jitter = (frame.jitter if frame.jitter is not None else torch.zeros(b, 2)).to(torch.float32)
         new_state = AffinityState(store(keep), store(length), store(guide.depth), store(guide.normal),
                                   store(guide.hit), jitter.detach(),
-                                  None if factor_state is None else store(factor_state), torch.ones_like(state.valid))
+                                  None if factor_state is None else store(factor_state),
+                                  store(luminance(demod.color)) if cfg.gradient_input else None,
+                                  torch.ones_like(state.valid))
         return store(out), new_state
+
+    def _lambda_prev(self, frame: Frame, prev_luminance: Tensor, prev_geometry: PrevGeometry) -> Tensor:
+        """A-SVGF's antilag lambda (B, 1, H, W) on the previous frame's grid, from ``reshade`` (0 without it, and
+        where there is no history: the previous hit mask is 0 there, so no stratum has a gradient sample)."""
+        if frame.reshade is None:
+            return torch.zeros_like(prev_luminance)
+        l_re = luminance(sanitize_radiance(frame.reshade.to(prev_luminance.dtype), self.cfg.max_radiance))
+        grad, geo = sample_gradients(l_re, prev_luminance, prev_geometry)
+        grad = filter_gradients(grad, geo, GRADIENT_ITERATIONS, GRADIENT_SIGMA_N)
+        return to_full_res(antilag_lambda(grad, GRADIENT_TOLERANCE, True), prev_luminance.shape[-2:])
 
 
 def macs_per_output_pixel(model: AffinityDenoiser, in_size: tuple[int, int] = (64, 64), scale: float = 1.0

@@ -56,6 +56,10 @@ class AffinityConfig(Strict):
     alpha_min: float = Field(0.05, gt=0.0, le=1.0, description="the untrained temporal blend max(1/h, alpha_min) "
                              "(SVGF's schedule; the network scales it per pixel)")
     max_history: int = Field(32, ge=1, le=1024, description="history length cap")
+    gradient_input: bool = Field(False, description="read ``reshade`` and compute A-SVGF's temporal gradients and "
+                                 "antilag lambda (denoise/asvgf/gradients.py, A-SVGF's defaults): lambda drops the "
+                                 "history where the shading changed (A-SVGF's rule) and is a U-Net input; a sequence "
+                                 "without ``reshade`` runs with lambda 0")
     feedback: Literal["output", "temporal"] = Field("temporal", description="what the history keeps: the filtered "
                                                     "output (the paper's recursive filter) or the temporal blend "
                                                     "before the a-trous levels (SVGF's feedback_level -1)")

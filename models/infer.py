@@ -9,7 +9,7 @@ import torch
 
 from rtdenoise.sequence import Sequence
 
-from .affinity import CHANNELS as AFFINITY_CHANNELS, AffinityDenoiser
+from .affinity import CHANNELS as AFFINITY_CHANNELS, GRADIENT_CHANNELS, AffinityDenoiser
 from .config import AffinityConfig, ModelConfig, model_config_of
 from .network import RecurrentDenoiser
 
@@ -32,6 +32,11 @@ def model_channels(cfg: ModelConfig | AffinityConfig) -> list[str]:
         return list(AFFINITY_CHANNELS)
     base = ["color", "albedo", "emission", "depth", "motion"]
     return list(dict.fromkeys(base + [i for i in cfg.inputs if i != "jitter"]))
+
+
+def optional_channels(cfg: ModelConfig | AffinityConfig) -> list[str]:
+    """Channels a model reads where a sequence has them (the affinity network's ``reshade``: lambda 0 without)."""
+    return list(GRADIENT_CHANNELS) if isinstance(cfg, AffinityConfig) and cfg.gradient_input else []
 
 
 def save_model(path: Path, model: RecurrentDenoiser | AffinityDenoiser, meta: dict | None = None) -> None:
@@ -69,6 +74,7 @@ def run_sequence(model: RecurrentDenoiser | AffinityDenoiser, seq: Sequence, dev
     if not serves_scale(model.cfg, seq.meta.scale):
         raise ValueError(f"{seq.path}: sequence scale {seq.meta.scale}, model scale {model.cfg.scale}")
     state = None
-    for f in seq.frames(channels=model_channels(model.cfg)):
+    channels = model_channels(model.cfg) + [c for c in optional_channels(model.cfg) if seq.has(c)]
+    for f in seq.frames(channels=channels):
         out, state = model(f.to(device), state, seq.meta.output_size)
         yield out.float().cpu()

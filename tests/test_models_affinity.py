@@ -12,6 +12,7 @@ import pytest
 import torch
 
 from rtdenoise.evaluate import evaluate_frames
+from rtdenoise.metrics import psnr
 from rtdenoise.models.affinity import AffinityDenoiser, AffinityState, macs_per_output_pixel
 from rtdenoise.models.config import AffinityConfig
 from rtdenoise.models.infer import load_model, model_channels, save_model
@@ -197,5 +198,57 @@ def test_onnx_2x_graph_matches_torch_at_output_size(model, conformance_dir, tmp_
     for f, y in zip(frames, _run(model, seq, frames)[0]):
         g = rt.step({n: getattr(f, n).numpy() for n in rt.frame_inputs}, f.jitter.numpy(), seq.meta.output_size)
         assert g.shape == (1, 3, 64, 64)
+        errs.append((tonemap(torch.from_numpy(np.asarray(g, np.float32))) - tonemap(y)).abs().max().item())
+    assert len(errs) == 8 and max(errs) <= 1e-4, errs
+
+
+def _with_gradients(base: AffinityDenoiser) -> AffinityDenoiser:
+    """``base`` switched to gradient_input the way training's run.init does it (the new input starts at zero)."""
+    from rtdenoise.training.train import init_state
+
+    cfg = base.cfg.model_copy(update={"gradient_input": True})
+    m = AffinityDenoiser(cfg).eval()
+    m.load_state_dict(init_state(base, cfg, "test"))
+    return m
+
+
+def test_gradient_input_without_reshade_computes_exactly_what_the_init_model_computes(model, room):
+    grad = _with_gradients(model)
+    frames = [dataclasses.replace(f, reshade=None) for f in room]
+    ours, state = _run(grad, None, frames)
+    theirs, _ = _run(model, None, frames)
+    assert state.luminance is not None
+    assert all(torch.equal(a, b) for a, b in zip(ours, theirs))
+
+
+def test_gradient_input_follows_a_light_switch_that_plain_reprojection_lags(model, render_sequence):
+    """The switch at frame 2 of a light_switch render: A-SVGF's lambda drops the stale history there."""
+    seq = Sequence(render_sequence("light_switch", frames=6, output_size=(32, 32), reshade=True))
+    frames = list(seq.frames(channels=model_channels(model.cfg) + ["reshade"]))
+    grad = _with_gradients(model)
+    after = slice(2, 6)
+    refs = [seq.reference(i).color for i in range(len(frames))]
+    scores = {name: [psnr(o, r).item() for o, r in zip(_run(m, seq, frames)[0], refs)]
+              for name, m in (("plain", model), ("gradients", grad))}
+    assert scores["gradients"][:2] == pytest.approx(scores["plain"][:2], abs=0.2)  # no change, no lambda
+    gain = np.mean(scores["gradients"][after]) - np.mean(scores["plain"][after])
+    assert gain >= 1.0, scores
+
+
+@pytest.mark.slow
+def test_onnx_with_gradient_input_matches_torch_over_8_frames(model, render_sequence, tmp_path):
+    from rtdenoise.export.onnx_affinity import export_affinity
+    from rtdenoise.export.runtime import OnnxStep
+    from rtdenoise.metrics import tonemap
+
+    grad = _with_gradients(model)
+    path = export_affinity(grad, tmp_path / "affinity_grad_x1.onnx", scale=1)
+    seq = Sequence(render_sequence("light_switch", frames=8, output_size=(40, 24), reshade=True))
+    rt = OnnxStep(path)
+    assert "reshade" in rt.frame_inputs
+    torch_out, _ = _run(grad, seq, seq.frames(channels=rt.frame_inputs))
+    errs = []
+    for f, y in zip(seq.frames(channels=rt.frame_inputs), torch_out):
+        g = rt.step({n: getattr(f, n).numpy() for n in rt.frame_inputs}, f.jitter.numpy(), seq.meta.output_size)
         errs.append((tonemap(torch.from_numpy(np.asarray(g, np.float32))) - tonemap(y)).abs().max().item())
     assert len(errs) == 8 and max(errs) <= 1e-4, errs

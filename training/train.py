@@ -15,7 +15,7 @@ from torch.utils.data import DataLoader
 from rtdenoise.errors import TrainingCollapsed
 from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.models import affinity
-from rtdenoise.models.infer import build_model, model_channels, run_sequence, save_model
+from rtdenoise.models.infer import build_model, model_channels, optional_channels, run_sequence, save_model
 from rtdenoise.models.config import AffinityConfig, ModelConfig
 from rtdenoise.models.encoding import feature_channels
 from rtdenoise.models.network import RecurrentDenoiser, count_parameters, macs_per_output_pixel
@@ -130,6 +130,15 @@ def init_state(init: RecurrentDenoiser | affinity.AffinityDenoiser, target: Mode
     sd = dict(init.state_dict())
     if init.cfg == target:
         return sd
+    if isinstance(target, AffinityConfig) and isinstance(init.cfg, AffinityConfig):
+        if init.cfg.gradient_input or init.cfg.model_copy(update={"gradient_input": True}) != target:
+            raise ValueError(f"run.init {where}: its model config {init.cfg} differs from model: {target} (only "
+                             f"gradient_input can be switched on for an init model)")
+        key = "unet.enc1.0.0.weight"
+        w = sd[key]
+        sd[key] = torch.cat([w, w.new_zeros(w.shape[0], 1, *w.shape[2:])], 1)  # lambda: the last U-Net input
+        log.info("run.init %s: the lambda input starts with zero weights", where)
+        return sd
     if isinstance(target, AffinityConfig) or isinstance(init.cfg, AffinityConfig):
         raise ValueError(f"run.init {where}: its model config {init.cfg} differs from model: {target}")
     old, new = init.cfg.inputs, target.inputs
@@ -164,7 +173,7 @@ def train(cfg: TrainConfig, resume: bool = False) -> dict:
         init = load_model(cfg.run.init)
         model.load_state_dict(init_state(init, cfg.model, cfg.run.init))
     every_scale = isinstance(cfg.model, AffinityConfig)
-    ds = ClipDataset(cfg.data.train, model_channels(cfg.model), cfg.data.clip_frames, cfg.data.crop,
+    ds = ClipDataset(cfg.data.train, model_channels(cfg.model) + optional_channels(cfg.model), cfg.data.clip_frames, cfg.data.crop,
                      cfg.data.augment, cfg.data.exposure, cfg.run.seed, cfg.data.warmup_frames,
                      mixed_scales=every_scale, batch=cfg.data.batch)
     if not every_scale and abs(ds.scale - cfg.model.scale) > 1e-6:
