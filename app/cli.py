@@ -4,6 +4,9 @@ Each subcommand is a module with ``add_arguments(parser)`` and ``run(args) -> in
 defines it (``rtdenoise.data_gen.cli`` for render, ``rtdenoise.training.cli`` for train, ...), the front-end the
 ones that span stages (denoise, bench, info). Modules are imported when the parser is built, and each keeps its
 heavy imports (Mitsuba, onnxruntime) inside ``run`` so that ``rtdenoise --help`` stays fast.
+
+Failures at the edge are one line on stderr: bad input, a bad config or a refused write (``rtdenoise.errors``
+``USER_ERRORS``) exit 1; Ctrl-C exits 130. ``--debug`` shows the traceback instead.
 """
 
 from __future__ import annotations
@@ -35,11 +38,15 @@ def command_module(name: str):
 def build_parser() -> tuple[argparse.ArgumentParser, dict]:
     parser = argparse.ArgumentParser(prog="rtdenoise", description=__doc__.splitlines()[0])
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
+    parser.add_argument("--debug", action="store_true", help="show the traceback of an error or interruption")
+    common = argparse.ArgumentParser(add_help=False)  # --debug after the subcommand too
+    common.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                        help="show the traceback of an error or interruption")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     modules = {}
     for name, (_, help_) in COMMANDS.items():
         mod = command_module(name)
-        mod.add_arguments(sub.add_parser(name, help=help_, description=help_))
+        mod.add_arguments(sub.add_parser(name, help=help_, description=help_, parents=[common]))
         modules[name] = mod
     return parser, modules
 
@@ -51,14 +58,41 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
-    from rtdenoise.errors import ConfigError, FormatError, TrainingCollapsed
+    from rtdenoise.errors import USER_ERRORS
 
     try:
         return int(modules[args.command].run(args) or 0)
-    except (FormatError, ConfigError, FileNotFoundError, TrainingCollapsed) as e:
+    except USER_ERRORS as e:
+        if args.debug:
+            raise
         # bad input at the edge: one line that names the file/key, no traceback
         print(f"rtdenoise {args.command}: error: {e}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        if args.debug:
+            raise
+        return _report_interrupt(args.command)
+    except Exception as e:
+        if args.debug or not _interrupted(e):
+            raise
+        return _report_interrupt(args.command)
+
+
+def _interrupted(e: BaseException | None) -> bool:
+    """A Ctrl-C that a library re-raised as its own error (Dr.Jit's loops raise RuntimeError from it)."""
+    seen = set()
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt):
+            return True
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return False
+
+
+def _report_interrupt(command: str) -> int:
+    print(f"rtdenoise {command}: interrupted (files under their final names are complete; "
+          f"docs/ARCHITECTURE.md \"Failure behaviour\")", file=sys.stderr)
+    return 130
 
 
 if __name__ == "__main__":

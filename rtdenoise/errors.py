@@ -43,5 +43,18 @@ class ConfigError(ValueError):
     """A YAML config or params file has an unknown/mistyped key or a bad value."""
 
 
+class OutputExistsError(ValueError):
+    """An output folder or file already holds a result (another run's frames, a finished model); the message says
+    what is there and which flag replaces it (``--overwrite``) or continues it (``--resume``)."""
+
+
+class NothingToResumeError(ValueError):
+    """``--resume`` was given but the run folder has no checkpoint to continue from (a mistyped ``--out``?)."""
+
+
 class TrainingCollapsed(RuntimeError):
     """Training stopped: the gradient stayed exactly zero for ``optim.stall_steps`` steps (a collapsed network)."""
+
+
+# what the CLI reports as one line (exit 1) without a traceback: bad input or a refused write, the user's to fix
+USER_ERRORS = (FormatError, ConfigError, FileNotFoundError, OutputExistsError, NothingToResumeError, TrainingCollapsed)

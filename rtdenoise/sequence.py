@@ -17,6 +17,7 @@ import numpy as np
 import torch
 from pydantic import Field, ValidationError, field_validator, model_validator
 
+from .atomic import write_json_atomic
 from .channels import CHANNELS, REFERENCE_CHANNELS, REQUIRED_INPUT_CHANNELS, spec
 from .config import Strict
 from .errors import MetadataError, MissingChannelError, MissingFrameError, NonFiniteError, UnknownVersionError
@@ -108,11 +109,19 @@ class SequenceMeta(Strict):
 
 
 def parse_meta(path: Path) -> SequenceMeta:
-    """Read and check ``sequence.json``; errors name the file and the key."""
+    """Read and check ``sequence.json``; errors name the file and the key.
+
+    Types are strict: a number is a JSON number (``"50"`` is not 50), a flag is true/false, a count is an integer
+    (a float field takes an integer)."""
     try:
-        raw = json.loads(path.read_text())
+        text = path.read_text()
+        raw = json.loads(text)
     except FileNotFoundError:
         raise MissingFrameError(f"{path}: no sequence.json (is this a sequence folder?)") from None
+    except IsADirectoryError:
+        raise MetadataError(f"{path}: is a folder, expected a JSON file") from None
+    except UnicodeDecodeError as e:
+        raise MetadataError(f"{path}: not UTF-8 text ({e})") from None
     except json.JSONDecodeError as e:
         raise MetadataError(f"{path}: not valid JSON ({e})") from e
     if not isinstance(raw, dict):
@@ -122,7 +131,7 @@ def parse_meta(path: Path) -> SequenceMeta:
     if raw.get("version") != FORMAT_VERSION:
         raise UnknownVersionError(f"{path}: version {raw.get('version')!r} is not supported (this code reads {FORMAT_VERSION})")
     try:
-        return SequenceMeta.model_validate(raw)
+        return SequenceMeta.model_validate_json(text, strict=True)
     except ValidationError as e:
         lines = [f"{'.'.join(str(x) for x in err['loc'])}: {err['msg']}" for err in e.errors()]
         raise MetadataError(f"{path}: " + "; ".join(lines)) from None
@@ -244,13 +253,6 @@ def _as_array(t) -> np.ndarray:
             t = t.float()
         return t.numpy()
     return np.asarray(t)
-
-
-def write_json_atomic(path: Path, obj: Any) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    tmp.write_text(json.dumps(obj, indent=1))
-    os.replace(tmp, path)
 
 
 class SequenceWriter:

@@ -16,6 +16,8 @@ from typing import Any
 import torch
 import yaml
 
+from rtdenoise.errors import ConfigError
+
 
 def knob(default: float, lo: float, hi: float, doc: str, source: str):
     """A continuous, tunable parameter (0-dim float tensor) in [lo, hi]."""
@@ -58,8 +60,8 @@ def emission_sample_hold_setting():
                    "this project (docs/DENOISERS.md 'Emission of sub-pixel emitters at 2x')")
 
 
-class ParamsError(ValueError):
-    pass
+class ParamsError(ConfigError):
+    """A params file or override names an unknown parameter or a value outside its range."""
 
 
 class ParamsBase:
