@@ -26,6 +26,8 @@ import torch.nn.functional as F
 from tqdm import tqdm
 
 from rtdenoise.denoise import METHODS as CLASSICAL
+from rtdenoise.errors import ConfigError
+from rtdenoise.atomic import StagedFolder
 from rtdenoise.output import OutputWriter
 from rtdenoise.sequence import Sequence
 
@@ -117,8 +119,10 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
         from rtdenoise.export.runtime import OnnxStep
 
         if model is None:
-            raise ValueError("method onnx needs --model FILE.onnx")
+            raise ConfigError("method onnx needs --model FILE.onnx")
         model = shipped_model(model)
+        if not model.exists():
+            raise FileNotFoundError(f"{model}: no such ONNX file")
         sess = OnnxStep(model)
         if sess.kind == "filter" and sess.scale != 1 and abs(sess.scale - seq.meta.scale) > 1e-6:
             raise ValueError(f"{model}: a filter graph exported with --scale {sess.scale:g}, sequence {seq.path} has "
@@ -151,6 +155,9 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
         from rtdenoise.models.infer import load_model, model_channels
 
         path = shipped_model(model) if model else default_model_path(seq.meta.scale)
+        if model and not path.exists():
+            raise FileNotFoundError(f"{model}: no such model file (nor a shipped checkpoint of that name in "
+                                    f"{CHECKPOINTS}: {', '.join(sorted(p.name for p in CHECKPOINTS.glob('*.pt')))})")
         if not path.exists():
             have = available_default_scales()
             raise FileNotFoundError(f"{path}: no model for scale {seq.meta.scale:g}; committed defaults exist for "
@@ -173,19 +180,25 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
 
 
 def denoise_sequence(method: str, seq_dir: Path, out_dir: Path, params=None, model=None, preview=False,
-                     taa: bool = False) -> dict:
+                     taa: bool = False, overwrite: bool = False) -> dict:
+    """Denoise every frame of ``seq_dir`` into ``out_dir``: frames and ``run.json`` are written to
+    ``out_dir.partial`` and moved into place when the last frame is done, so ``out_dir`` is either the previous
+    folder or this run's whole output. A non-empty ``out_dir`` is refused unless ``overwrite``."""
+    staged = StagedFolder(out_dir, overwrite, what=f"{method} output")
+    staged.check()  # before the model loads: a refused folder costs nothing
     seq = Sequence(seq_dir)
     frames, desc = run_method(method, seq, params, model, taa=taa)
-    writer = OutputWriter(out_dir, preview=preview)
-    times = []
-    for i, out, ms in tqdm(frames, total=len(seq), desc=f"denoise {method}", unit="frame", leave=False):
-        writer.write(i, out)
-        times.append(ms)
-    run = {"method": method, **desc, "sequence": str(seq.path), "input_size": list(seq.meta.input_size),
-           "output_size": list(seq.meta.output_size),
-           "timings": {"ms_per_frame": times, "ms_per_frame_median": statistics.median(times),
-                       "threads": torch.get_num_threads(), "device": "cpu", "machine": platform.processor()}}
-    writer.finish(run)
+    with staged as work:
+        writer = OutputWriter(work, preview=preview)
+        times = []
+        for i, out, ms in tqdm(frames, total=len(seq), desc=f"denoise {method}", unit="frame", leave=False):
+            writer.write(i, out)
+            times.append(ms)
+        run = {"method": method, **desc, "sequence": str(seq.path), "frames": len(times),
+               "input_size": list(seq.meta.input_size), "output_size": list(seq.meta.output_size),
+               "timings": {"ms_per_frame": times, "ms_per_frame_median": statistics.median(times),
+                           "threads": torch.get_num_threads(), "device": "cpu", "machine": platform.processor()}}
+        writer.finish(run)
     return run
 
 
@@ -194,7 +207,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--method", default=None, choices=METHODS, help="denoiser (default: neural when --model is given)")
     p.add_argument("--params", type=Path, help="classical methods: params YAML (e.g. written by `rtdenoise tune`)")
     p.add_argument("--model", type=Path, help="neural: checkpoint .pt (default: committed model for the scale)")
-    p.add_argument("--out", type=Path, required=True, help="output folder: NNNN.exr, run.json")
+    p.add_argument("--out", type=Path, required=True, help="output folder: NNNN.exr, run.json (written as "
+                   "OUT.partial, moved to OUT when complete)")
+    p.add_argument("--overwrite", action="store_true", help="replace an --out folder that holds files (without it "
+                   "such a folder is refused)")
     p.add_argument("--preview", action="store_true", help="also write tonemapped PNG previews")
     p.add_argument("--taa", action="store_true", help="follow the denoiser with temporal anti-aliasing (Falcor's "
                    "TAA pass, as an engine runs it; docs/DENOISERS.md)")
@@ -207,7 +223,8 @@ def run(args: argparse.Namespace) -> int:
     method = args.method or (("onnx" if args.model.suffix == ".onnx" else "neural") if args.model else None)
     if method is None:
         raise SystemExit("rtdenoise denoise: give --method (or --model)")
-    r = denoise_sequence(method, args.sequence, args.out, args.params, args.model, args.preview, args.taa)
+    r = denoise_sequence(method, args.sequence, args.out, args.params, args.model, args.preview, args.taa,
+                         overwrite=args.overwrite)
     print(f"{method}{' + taa' if args.taa else ''}: {len(r['timings']['ms_per_frame'])} frames -> {args.out} "
           f"({r['timings']['ms_per_frame_median']:.1f} ms/frame median)")
     return 0

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
+import io
 import math
 from pathlib import Path
 from typing import Iterable
@@ -25,8 +25,10 @@ from tqdm import tqdm
 
 from .metrics import (METRICS, chroma_error, emitter_edge_masks, frame_metrics, geometry_edge_mask, region_sums,
                       squared_error)
-from .output import read_output
-from .sequence import Sequence, write_json_atomic
+from .atomic import write_json_atomic, write_text_atomic
+from .errors import FormatError
+from .output import read_output, read_run
+from .sequence import Sequence
 
 
 HALO_RADIUS = 3  # output pixels either side of an emitter's edge
@@ -106,16 +108,36 @@ def evaluate_frames(outputs: Iterable[torch.Tensor], seq: Sequence, with_flip: b
 def write_metrics(out_dir: Path, result: dict) -> None:
     write_json_atomic(out_dir / "metrics.json", result)
     keys = ["frame"] + list(result["mean"])
-    with open(out_dir / "metrics.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
-        w.writeheader()
-        for row in result["per_frame"]:
-            w.writerow(row)
+    text = io.StringIO(newline="")
+    w = csv.DictWriter(text, fieldnames=keys, extrasaction="ignore")
+    w.writeheader()
+    for row in result["per_frame"]:
+        w.writerow(row)
+    write_text_atomic(out_dir / "metrics.csv", text.getvalue())
+
+
+def check_output_folder(out_dir: Path, seq: Sequence) -> None:
+    """A whole denoiser output of ``seq``: ``run.json`` present (written last, so its absence means an interrupted
+    or foreign folder) and exactly the frames 0..N-1 of the reference sequence, no more and no fewer."""
+    if not out_dir.is_dir():
+        raise FileNotFoundError(f"{out_dir}: no such output folder")
+    if not (out_dir / "run.json").is_file():
+        raise FormatError(f"{out_dir}: no run.json, so not a finished `rtdenoise denoise` output (interrupted, or "
+                          f"written by something else); denoise it again")
+    on_disk = sorted(int(p.stem) for p in out_dir.glob("[0-9][0-9][0-9][0-9].exr"))
+    if on_disk != list(range(len(seq))):
+        have = f"{len(on_disk)} frames ({on_disk[0]:04d}..{on_disk[-1]:04d}.exr)" if on_disk else "no frames"
+        raise FormatError(f"{out_dir}: holds {have}, the reference sequence {seq.path} has {len(seq)} "
+                          f"(0000..{len(seq) - 1:04d}.exr); an output of another sequence or run?")
+    frames = read_run(out_dir).get("frames")
+    if frames is not None and frames != len(seq):
+        raise FormatError(f"{out_dir / 'run.json'}: frames is {frames}, the reference sequence {seq.path} has {len(seq)}")
 
 
 def evaluate_output(out_dir: str | Path, seq_dir: str | Path, with_flip: bool = True, progress: bool = False) -> dict:
     seq = Sequence(seq_dir)
     out_dir = Path(out_dir)
+    check_output_folder(out_dir, seq)
     outputs = (read_output(out_dir, i, size=seq.meta.output_size) for i in range(len(seq)))
     result = evaluate_frames(outputs, seq, with_flip=with_flip, progress=progress)
     result["output"] = str(out_dir)

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from .errors import MissingFrameError
+from .errors import FormatError, MissingFrameError
 from .exr import read_exr, write_exr
 from .sequence import frame_name, write_json_atomic
 
@@ -38,7 +38,8 @@ def save_png(path: str | os.PathLike, image_chw: torch.Tensor | np.ndarray, tone
 
 
 class OutputWriter:
-    """Writes a denoiser run: frames, ``run.json`` (method, params, timings) and optional PNG previews."""
+    """Writes a denoiser run: frames, ``run.json`` (method, params, timings; written last: a folder without it is
+    unfinished) and optional PNG previews."""
 
     def __init__(self, path: str | os.PathLike, preview: bool = False):
         self.path = Path(path)
@@ -64,5 +65,14 @@ def read_output(path: str | os.PathLike, index: int, size: tuple[int, int] | Non
 
 
 def read_run(path: str | os.PathLike) -> dict[str, Any]:
+    """The ``run.json`` of a denoiser output folder ({} when it has none)."""
     p = Path(path) / "run.json"
-    return json.loads(p.read_text()) if p.exists() else {}
+    if not p.exists():
+        return {}
+    try:
+        run = json.loads(p.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise FormatError(f"{p}: not valid JSON ({e})") from None
+    if not isinstance(run, dict):
+        raise FormatError(f"{p}: expected a JSON object")
+    return run

@@ -42,6 +42,7 @@ def test_eval_writes_per_frame_json_and_csv(tmp_path, conformance_dir):
     w = OutputWriter(tmp_path / "out")
     for i in range(len(seq)):
         w.write(i, seq.frame(i).color)
+    w.finish({"method": "noisy", "frames": len(seq)})
     r = _run("eval", tmp_path / "out", "--reference", conformance_dir / "room_x1")
     assert r.returncode == 0, r.stderr
     res = json.loads((tmp_path / "out" / "metrics.json").read_text())
@@ -61,6 +62,7 @@ def test_eval_rejects_output_of_wrong_size(tmp_path, conformance_dir):
     w = OutputWriter(tmp_path / "out")
     for i in range(len(seq)):
         w.write(i, seq.frame(i).color)
+    w.finish({"method": "noisy", "frames": len(seq)})
     r = _run("eval", tmp_path / "out", "--reference", conformance_dir / "room_x2")
     assert r.returncode == 1 and "expected 64x64" in r.stderr and "Traceback" not in r.stderr
 
