@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Iterator
 
@@ -37,8 +38,10 @@ def model_channels(cfg: ModelConfig | AffinityConfig) -> list[str]:
 def save_model(path: Path, model: RecurrentDenoiser | AffinityDenoiser, meta: dict | None = None) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")  # written whole, then renamed: a killed run never leaves half a model
     torch.save({"format": MODEL_FORMAT, "version": 1, "model_config": model.cfg.model_dump(mode="json"),
-                "state_dict": model.state_dict(), "meta": meta or {}}, path)
+                "state_dict": model.state_dict(), "meta": meta or {}}, tmp)
+    os.replace(tmp, path)
 
 
 def load_model(path: str | Path, map_location: str = "cpu") -> RecurrentDenoiser | AffinityDenoiser:

@@ -5,6 +5,7 @@ the end (``RUN/curves.png``)."""
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 
@@ -68,6 +69,8 @@ def plot_run(run: Path, png: Path | None = None, earlier: tuple[Path, ...] = ())
     fig.suptitle(" -> ".join(Path(p).name for p in (*earlier, run)))
     fig.tight_layout()
     png = png or run / "curves.png"
-    fig.savefig(png, dpi=110)
+    tmp = png.with_name(png.name + ".tmp.png")  # matplotlib picks the format from the suffix
+    fig.savefig(tmp, dpi=110)
     plt.close(fig)
+    os.replace(tmp, png)
     return png

@@ -3,12 +3,32 @@
 from __future__ import annotations
 
 import json
+import os
 import time
 from pathlib import Path
 from typing import Any
 
 import torch
 from tqdm import tqdm
+
+
+def keep_log_until(path: Path, step: int) -> None:
+    """Cut ``log.jsonl`` back to the records of steps <= ``step`` (the checkpoint a run resumes from; 0: a new run):
+    the steps a killed run logged after its last checkpoint are run again, and each step is logged once. A line
+    cut short by the kill goes too."""
+    if not path.exists():
+        return
+    kept = []
+    for line in path.read_text().splitlines():
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            continue
+        if isinstance(rec, dict) and isinstance(rec.get("step"), int) and rec["step"] <= step and step > 0:
+            kept.append(line + "\n")
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text("".join(kept))
+    os.replace(tmp, path)
 
 
 class RunLog:
@@ -18,7 +38,10 @@ class RunLog:
         self.t0 = time.perf_counter()
         self.start = start
         self.bar = tqdm(total=total, initial=start, desc=desc, disable=not enabled, dynamic_ncols=True)
-        self.jsonl = open(self.out / "log.jsonl", "a") if enabled else None
+        self.jsonl = None
+        if enabled:
+            keep_log_until(self.out / "log.jsonl", start)
+            self.jsonl = open(self.out / "log.jsonl", "a")
         self.tb = None
         if enabled and tensorboard:
             from torch.utils.tensorboard import SummaryWriter

@@ -12,6 +12,7 @@ import torch
 from torch.nn.parallel import DistributedDataParallel
 from torch.utils.data import DataLoader
 
+from rtdenoise.atomic import write_text_atomic
 from rtdenoise.errors import TrainingCollapsed
 from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.models import affinity
@@ -23,7 +24,7 @@ from rtdenoise.models.warp import motion_at_output, warp_previous_output
 from rtdenoise.sequence import Sequence
 
 from . import distributed
-from .checkpoint import load_checkpoint, save_checkpoint
+from .checkpoint import load_checkpoint, prepare_run_folder, save_checkpoint
 from .config import TrainConfig, dump_config
 from .curves import plot_run
 from .data import Clip, ClipDataset, StepSampler, collate
@@ -113,13 +114,37 @@ def record_split(runlog: RunLog, step: int, split: str, scores: dict[str, dict])
     runlog.record(step, f"{split}/mean", means)
 
 
+def _data_folders(cfg) -> list[Path]:
+    # tune's data section has train and val only
+    return list(cfg.data.train) + list(cfg.data.val) + list(getattr(cfg.data, "test", []))
+
+
 def ensure_data(cfg) -> None:
     """Render the configured data sets whose sequences are missing (deterministic: config + seeds rebuild them)."""
     from rtdenoise.data_gen.missing import render_missing
 
-    # tune's data section has train and val only
-    scored = list(cfg.data.val) + list(getattr(cfg.data, "test", []))
-    render_missing(cfg.data.renders, list(cfg.data.train) + scored)
+    render_missing(cfg.data.renders, _data_folders(cfg))
+
+
+def config_problems(cfg) -> list[str]:
+    """What a train (or tune) config refers to that is not there, found before any work: data folders that exist
+    nowhere and that no ``data.renders`` entry renders, broken render configs, a missing ``run.init``."""
+    from rtdenoise.data_gen.missing import data_problems
+
+    problems = data_problems(cfg.data.renders, _data_folders(cfg), key="data.renders")
+    init = getattr(cfg.run, "init", None)
+    if init is not None and not Path(init).is_file():
+        problems.append(f"run.init: {init}: no such model file")
+    return problems
+
+
+def check_config(cfg, source: str = "config") -> None:
+    """Raise one :class:`~rtdenoise.errors.ConfigError` that lists every problem of :func:`config_problems`."""
+    from rtdenoise.errors import ConfigError
+
+    problems = config_problems(cfg)
+    if problems:
+        raise ConfigError(f"{source}: " + "; ".join(problems))
 
 
 def init_state(init: RecurrentDenoiser | affinity.AffinityDenoiser, target: ModelConfig | AffinityConfig,
@@ -144,18 +169,23 @@ def init_state(init: RecurrentDenoiser | affinity.AffinityDenoiser, target: Mode
     return sd
 
 
-def train(cfg: TrainConfig, resume: bool = False) -> dict:
+def train(cfg: TrainConfig, resume: bool = False, overwrite: bool = False, source: str = "train config") -> dict:
+    """Train ``cfg``'s model into ``run.out``. A folder that holds a run is refused unless ``resume`` (continue it
+    from its latest checkpoint, bit-identically) or ``overwrite`` (start again); the config's data and init are
+    checked before any work (:func:`check_config`)."""
     d = distributed.init()
+    out = Path(cfg.run.out)
     if d.main:
+        check_config(cfg, source)
+        prepare_run_folder(out, cfg.model_dump(mode="json"), resume, overwrite, "model.pt", "training run")
         ensure_data(cfg)
     if d.active:
         torch.distributed.barrier()
     if cfg.run.threads:
         torch.set_num_threads(cfg.run.threads)
-    out = Path(cfg.run.out)
     if d.main:
         out.mkdir(parents=True, exist_ok=True)
-        (out / "config.yaml").write_text(dump_config(cfg))
+        write_text_atomic(out / "config.yaml", dump_config(cfg))
     torch.manual_seed(cfg.run.seed)
     model = build_model(cfg.model).to(d.device)
     if cfg.run.init is not None:

@@ -22,9 +22,10 @@ from typing import Literal
 import numpy as np
 import torch
 import yaml
-from pydantic import Field
+from pydantic import Field, model_validator
 from torch import nn
 
+from rtdenoise.atomic import write_text_atomic
 from rtdenoise.config import Strict
 from rtdenoise.data_gen.missing import RenderSpec
 from rtdenoise.denoise import METHODS
@@ -32,7 +33,7 @@ from rtdenoise.denoise import METHODS
 from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.sequence import Sequence
 
-from .checkpoint import load_checkpoint, save_checkpoint
+from .checkpoint import load_checkpoint, prepare_run_folder, save_checkpoint
 from .config import RunConfig, dump_config, load_config
 from .losses import DenoiseLoss, LossConfig
 from .runlog import RunLog
@@ -66,6 +67,29 @@ class TuneConfig(Strict):
     loss: LossConfig = Field(default_factory=lambda: LossConfig(perceptual_weight=0.0))
     optim: TuneOptim = Field(default_factory=TuneOptim)
     run: RunConfig = Field(default_factory=lambda: RunConfig(out=Path("runs/tune"), checkpoint_every=50, val_every=50))
+
+    @model_validator(mode="after")
+    def _names_of_the_method(self):
+        """Every knob and setting named in learn, bounds, settings and eval_settings exists for ``method``; each
+        problem is listed."""
+        impl = _impl(self.method)
+        knobs, settings = impl.Params.knob_names(), impl.Params.setting_names()
+        problems = []
+        for key, names, known, kind in (("learn", self.learn or [], knobs, "continuous knobs"),
+                                        ("bounds", list(self.bounds), knobs, "continuous knobs"),
+                                        ("settings", list(self.settings), settings, "settings"),
+                                        ("eval_settings", list(self.eval_settings), settings, "settings")):
+            bad = [k for k in names if k not in known]
+            if bad:
+                problems.append(f"{key}: {bad} are not {kind} of {self.method} (they are: {', '.join(known)})")
+        for k, (lo, hi) in self.bounds.items():
+            if not lo < hi:
+                problems.append(f"bounds.{k}: [{lo}, {hi}] is empty; expected lo < hi")
+        if self.init is not None and not Path(self.init).is_file():
+            problems.append(f"init: {self.init}: no such params file")
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self
 
 
 def _impl(method: str):
@@ -160,31 +184,39 @@ def params_yaml(filt: TunableFilter, history: list[dict], val: dict, cfg: TuneCo
     return yaml.safe_dump(doc, sort_keys=False)
 
 
-def tune(cfg: TuneConfig, resume: bool = False) -> dict:
-    from .train import ensure_data
+def tune(cfg: TuneConfig, resume: bool = False, overwrite: bool = False, source: str = "tune config") -> dict:
+    """Tune ``cfg.method``'s knobs; writes ``run.out/params.yaml``. The config's data and the run folder are
+    checked before any file is written (a failed check leaves nothing); a folder that holds a run is refused
+    unless ``resume`` (continue it, bit-identically) or ``overwrite``."""
+    from rtdenoise.errors import ConfigError
 
+    from .train import check_config, ensure_data
+
+    out = Path(cfg.run.out)
+    check_config(cfg, source)
+    prepare_run_folder(out, cfg.model_dump(mode="json"), resume, overwrite, "params.yaml", "tuning run")
+    ensure_data(cfg)
+    seqs = [Sequence(p) for p in cfg.data.train]
+    T = cfg.data.clip_frames
+    short = [f"{s.path} has {len(s)}" for s in seqs if len(s) < T]
+    if short:
+        raise ConfigError(f"{source}: data.clip_frames is {T}, but " + "; ".join(short))
     if cfg.run.threads:
         torch.set_num_threads(cfg.run.threads)
-    out = Path(cfg.run.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "config.yaml").write_text(dump_config(cfg))
-    ensure_data(cfg)
+    write_text_atomic(out / "config.yaml", dump_config(cfg))
     torch.manual_seed(cfg.run.seed)
     filt = TunableFilter(cfg)
     opt = torch.optim.Adam(filt.parameters(), lr=cfg.optim.lr)
     start = 0
-    latest = out / "checkpoints" / "latest.pt"
-    if resume and latest.exists():
-        start = load_checkpoint(latest, filt, opt)["step"]
-    loss_fn = DenoiseLoss(cfg.loss)
-    seqs = [Sequence(p) for p in cfg.data.train]
-    T = cfg.data.clip_frames
-    for s in seqs:
-        if len(s) < T:
-            raise ValueError(f"{s.path}: {len(s)} frames, clip_frames is {T}")
-    runlog = RunLog(out, cfg.optim.steps, start, cfg.run.tensorboard, desc=f"tune {cfg.method}")
     history: list[dict] = []
     skipped = 0
+    latest = out / "checkpoints" / "latest.pt"
+    if resume and latest.exists():
+        blob = load_checkpoint(latest, filt, opt)
+        start, history, skipped = blob["step"], list(blob.get("history", [])), int(blob.get("skipped", 0))
+    loss_fn = DenoiseLoss(cfg.loss)
+    runlog = RunLog(out, cfg.optim.steps, start, cfg.run.tensorboard, desc=f"tune {cfg.method}")
     stop = cfg.optim.steps if cfg.run.stop_after is None else min(cfg.optim.steps, start + cfg.run.stop_after)
     for step in range(start, stop):
         g = np.random.default_rng([cfg.run.seed, step])  # the clip is a function of the step: exact resume
@@ -208,14 +240,16 @@ def tune(cfg: TuneConfig, resume: bool = False) -> dict:
         runlog.step(step + 1, rec, write=(step + 1) % cfg.run.log_every == 0 or step == start)
         done = step + 1
         if done % cfg.run.checkpoint_every == 0 or done == stop:
-            save_checkpoint(out / "checkpoints" / f"step_{done:07d}.pt", done, filt, opt)
+            # the history rides along, so a resumed run writes the params.yaml of an uninterrupted one
+            save_checkpoint(out / "checkpoints" / f"step_{done:07d}.pt", done, filt, opt, history=history,
+                            skipped=skipped)
     val = {}
     if cfg.data.val:
         start = filt.start_params.replace(**{k: v for k, v in filt.eval_settings.items()})
         val = {"default": evaluate(cfg.method, start, cfg.data.val),
                "tuned": evaluate(cfg.method, filt.params(evaluation=True), cfg.data.val)}
         runlog.record(stop, "val", {f"{w}/{s}/{m}": v for w, r in val.items() for s, ms in r.items() for m, v in ms.items()})
-    (out / "params.yaml").write_text(params_yaml(filt, history, val, cfg))
+    write_text_atomic(out / "params.yaml", params_yaml(filt, history, val, cfg))
     runlog.record(stop, "summary", {"skipped_steps": skipped})
     runlog.close()
     finite = [h["loss"] for h in history if math.isfinite(h["loss"])]
