@@ -8,7 +8,6 @@ from __future__ import annotations
 import argparse
 import logging
 import re
-import sys
 from pathlib import Path
 
 log = logging.getLogger(__name__)
@@ -30,19 +29,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--only", nargs="*", default=None, metavar="NAME", help="render only these sequence names")
     p.add_argument("--variant", default=None, help="Mitsuba variant (default: llvm_ad_rgb, else scalar_rgb)")
     p.add_argument("--no-progress", action="store_true", help="no tqdm bar")
+    p.add_argument("--overwrite", action="store_true", help="render again from scratch a sequence folder that holds "
+                   "frames of another config (without it such a folder is refused; one of this config resumes)")
 
 
 def run(args: argparse.Namespace) -> int:
-    from rtdenoise.errors import ConfigError
-
     from .missing import render_config
 
-    try:
-        r = render_config(args.config, args.out, args.scene, args.shard, args.only, args.variant,
-                          progress=not args.no_progress)
-    except (ConfigError, FileNotFoundError) as e:
-        print(f"rtdenoise render: {e}", file=sys.stderr)
-        return 2
+    r = render_config(args.config, args.out, args.scene, args.shard, args.only, args.variant,
+                      progress=not args.no_progress, overwrite=args.overwrite)
     rate = r["rendered"] / r["seconds"] if r["seconds"] > 0 else 0.0
     print(f"rendered {r['rendered']} frames ({r['skipped']} already done) in {r['seconds']:.1f} s "
           f"({rate:.2f} frames/s, {r['variant']}); {r['sequences_complete']}/{r['sequences']} sequences complete in {args.out}")

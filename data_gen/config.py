@@ -89,6 +89,8 @@ class SequenceConfig(Strict):
 
     @model_validator(mode="after")
     def _xml_needs_file_and_camera(self):
+        if self.family == "xml" and self.scene_file is not None and not Path(self.scene_file).is_file():
+            raise ValueError(f"scene_file {self.scene_file}: no such file")
         if self.family == "xml" and (self.scene_file is None or self.camera is None):
             raise ValueError("family xml needs scene_file and camera")
         if self.camera is not None and self.camera.from_scene and self.family != "xml":
@@ -102,7 +104,12 @@ class SequenceConfig(Strict):
     def job(self) -> SequenceJob:
         cam = self.camera.build() if self.camera is not None and not self.camera.from_scene else None
         if self.family == "xml":
-            source = XmlScene(self.scene_file, cam)
+            try:
+                source = XmlScene(self.scene_file, cam)
+            except RuntimeError as e:  # Mitsuba's parser: the file, the line and what it could not read
+                first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+                raise ConfigError(f"sequence {self.name!r}: scene_file {self.scene_file}: Mitsuba cannot load it "
+                                  f"({first})") from None
             if self.camera.from_scene:
                 w, h = self.output_size
                 source.camera = source.sensor_path(w / h, self.camera.orbit, self.camera.dolly, self.camera.up)
@@ -141,6 +148,8 @@ def load_config(path: str | Path, scene_file: str | None = None) -> RenderConfig
     raw = read_yaml(path)
     if not isinstance(raw, dict):
         raise ConfigError(f"{path}: expected a mapping with 'sequences'")
+    if scene_file is not None and not Path(scene_file).is_file():
+        raise ConfigError(f"--scene {scene_file}: no such file")
     if scene_file is not None:
         for s in raw.get("sequences", []):
             if isinstance(s, dict):

@@ -4,7 +4,9 @@ Per frame t (time = t): load the scene state at t; trace the jittered primary ra
 rtdenoise.camera) for the noisy colour, its first-bounce split and hit distances; intersect the same rays for the
 G-buffers; derive motion from the rigid transforms of t-1 and t; optionally re-shade frame t-1's rays in the
 state of t (``reshade``); render the reference at output_size. Files are written through SequenceWriter (temp
-file + rename); a frame whose files are complete on disk is skipped, so a rerun resumes.
+file + rename); a frame whose files are complete on disk is skipped, so a rerun resumes. Each sequence folder
+records the job its frames come from (``render.json``), so a rerun with another config is refused instead of
+mixing frames of two renders.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import numpy as np
 
 from rtdenoise.camera import halton_jitter
 from rtdenoise.exr import read_exr
-from rtdenoise.sequence import FORMAT_NAME, FORMAT_VERSION, SequenceMeta, SequenceWriter, frame_name
+from rtdenoise.sequence import FORMAT_NAME, FORMAT_VERSION, SequenceMeta, SequenceWriter, frame_name, write_json_atomic
 
 from .gbuffer import CameraState, Material, gbuffer, make_rays, material_of, pixel_grid
 from .integrator import Radiance, trace, trace_scalar
@@ -261,17 +263,86 @@ def _copy_atomic(src: Path, dst: Path) -> None:
     os.replace(tmp, dst)
 
 
-def render_jobs(jobs: list[SequenceJob], out: Path, shard: tuple[int, int] = (0, 1), progress: bool = True) -> dict:
+JOB_FILE = "render.json"  # in each sequence folder: the description of the job its frames come from
+
+
+def _plain(v):
+    """JSON-normalised, without None entries (sequence.json drops them)."""
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items() if x is not None}
+    if isinstance(v, list):
+        return [_plain(x) for x in v]
+    return v
+
+
+def job_record(job: SequenceJob) -> dict:
+    """What a sequence folder's frames are a function of (scene, seeds, settings), as plain JSON."""
+    return _plain(json.loads(json.dumps(job.description, sort_keys=True, default=str)))
+
+
+def _recorded_job(folder: Path, keys) -> dict | None:
+    """The job a folder's frames come from: sequence.json's ``scene`` once complete, else ``render.json``."""
+    try:
+        if (folder / "sequence.json").is_file():
+            scene = json.loads((folder / "sequence.json").read_text()).get("scene") or {}
+            return _plain({k: scene.get(k) for k in keys})
+        if (folder / JOB_FILE).is_file():
+            return _plain(json.loads((folder / JOB_FILE).read_text()))
+    except (ValueError, AttributeError):
+        return {}
+    return None
+
+
+def _differences(a: dict, b: dict, prefix: str = "") -> list[str]:
+    keys = []
+    for k in sorted(set(a) | set(b)):
+        if isinstance(a.get(k), dict) and isinstance(b.get(k), dict):
+            keys += _differences(a[k], b[k], f"{prefix}{k}.")
+        elif a.get(k) != b.get(k):
+            keys.append(f"{prefix}{k}")
+    return keys
+
+
+def claim_folders(jobs: list[SequenceJob], out: Path, overwrite: bool = False) -> None:
+    """Make sure every job's folder holds only its own frames: a folder whose recorded job (``render.json``, or
+    sequence.json's ``scene`` once complete) is another one (another config, seed or size) is refused, or with
+    ``overwrite`` emptied; an unfinished folder then gets ``render.json``. A rerun of the same config resumes;
+    shards of one config write the same file."""
+    from rtdenoise.errors import OutputExistsError
+
+    clash = []
+    for j in jobs:
+        folder = out / j.name
+        record = job_record(j)
+        before = _recorded_job(folder, record)
+        diff = [] if before is None else _differences(before, record)
+        if diff and not overwrite:
+            clash.append(f"{folder} holds frames of another render (differs in {', '.join(diff[:6])})")
+        elif diff:
+            log.info("--overwrite: removing %s (rendered with another config)", folder)
+            shutil.rmtree(folder)
+    if clash:
+        raise OutputExistsError("; ".join(clash) + "; give --overwrite to render them again from scratch, or "
+                                "choose another --out")
+    for j in jobs:
+        if not (out / j.name / "sequence.json").exists():
+            write_json_atomic(out / j.name / JOB_FILE, job_record(j))
+
+
+def render_jobs(jobs: list[SequenceJob], out: Path, shard: tuple[int, int] = (0, 1), progress: bool = True,
+                overwrite: bool = False) -> dict:
     """Render this shard's share of every (sequence, frame); write sequence.json where a sequence is complete.
 
     Work item k of the flattened (sequence, frame) list belongs to shard k % n, so shards can run at once on one
-    output folder. Returns counts {"rendered", "skipped", "sequences_complete"}.
+    output folder. A sequence folder rendered with another config is refused (``overwrite``: rendered again,
+    :func:`claim_folders`). Returns counts {"rendered", "skipped", "sequences_complete"}.
     """
     from tqdm import tqdm
 
     i, n = shard
     items = [(j, t) for j in jobs for t in range(j.settings.frames)]
     mine = [it for k, it in enumerate(items) if k % n == i]
+    claim_folders(jobs, out, overwrite)
     writers = {j.name: SequenceWriter(out / j.name) for j in jobs}
     for j in jobs:
         clean_stale_temp_files(out / j.name, [t for jj, t in mine if jj is j])
