@@ -26,7 +26,9 @@ import torch
 from pydantic import Field
 
 from rtdenoise.config import Strict, load_config
-from rtdenoise.data_gen.missing import RenderSpec, render_missing
+from rtdenoise.atomic import StagedFolder
+from rtdenoise.data_gen.missing import RenderSpec, data_problems, render_missing
+from rtdenoise.errors import ConfigError
 from rtdenoise.evaluate import evaluate_frames
 from .methods import METHODS, default_model_path, run_method
 from .resources import shipped_model
@@ -68,6 +70,49 @@ class BenchConfig(Strict):
 
 def load_bench_config(path: Path, overrides=()) -> BenchConfig:
     return load_config(path, overrides, schema=BenchConfig)
+
+
+def method_problems(k: int, spec: MethodSpec) -> list[str]:
+    """What would stop ``spec`` when the bench reaches it: an unknown method, a params file or override the method
+    does not take, a model file that is not there."""
+    from rtdenoise.denoise import METHODS as CLASSICAL
+    from rtdenoise.denoise.runner import load_params
+
+    where = f"methods.{k}({spec.name})"
+    if spec.method not in METHODS:
+        return [f"{where}.method: {spec.method!r} is not one of {', '.join(METHODS)}"]
+    problems = []
+    if spec.method in CLASSICAL:
+        if spec.params is not None and not Path(spec.params).is_file():
+            problems.append(f"{where}.params: {spec.params}: no such params file")
+        else:
+            try:
+                p = load_params(spec.method, spec.params)
+                if spec.overrides:
+                    type(p).from_dict({**p.to_dict(), **spec.overrides}, where=f"{where}.overrides")
+            except ValueError as e:
+                problems.append(str(e))
+    else:
+        for key in ("params", "overrides"):
+            if getattr(spec, key):
+                problems.append(f"{where}.{key}: only the classical methods ({', '.join(CLASSICAL)}) take {key}")
+    if spec.method == "onnx" and spec.model is None:
+        problems.append(f"{where}.model: method onnx needs a model (an exported .onnx file)")
+    if spec.model is not None and not shipped_model(spec.model).exists():
+        problems.append(f"{where}.model: {spec.model}: no such model file")
+    return problems
+
+
+def config_problems(cfg: BenchConfig) -> list[str]:
+    """Every problem of a bench config, found before the first method runs."""
+    problems = data_problems(cfg.renders, cfg.sequences)
+    for k, spec in enumerate(cfg.methods):
+        problems += method_problems(k, spec)
+    names = [m.name for m in cfg.methods]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        problems.append(f"methods: names {dup} are used twice (each is one row of the tables)")
+    return problems
 
 
 def _applies(spec: MethodSpec, seq: Sequence) -> bool:
@@ -278,10 +323,23 @@ def tables_md(rows: list[dict]) -> str:
     return "\n".join(out) + "\n"
 
 
-def bench(cfg: BenchConfig, out: Path) -> dict:
+def bench(cfg: BenchConfig, out: Path, overwrite: bool = False, source: str = "bench config") -> dict:
+    """Run the bench of ``cfg`` into ``out``. The whole config is checked first (:func:`config_problems`, every
+    problem listed); the results are written to ``out.partial`` and moved to ``out`` when complete, so a failed
+    or interrupted bench leaves nothing. A non-empty ``out`` is refused unless ``overwrite``."""
+    staged = StagedFolder(out, overwrite, what="bench result")
+    staged.check()
+    problems = config_problems(cfg)
+    if problems:
+        raise ConfigError(f"{source}: " + "; ".join(problems))
     torch.set_num_threads(cfg.threads)
-    out.mkdir(parents=True, exist_ok=True)
     render_missing(cfg.renders, cfg.sequences)
+    with staged as work:
+        doc = _bench(cfg, work)
+    return doc
+
+
+def _bench(cfg: BenchConfig, out: Path) -> dict:
     rows, results = [], {}
     mem_cache: dict[tuple, float | None] = {}
     t0 = time.perf_counter()
@@ -341,13 +399,18 @@ def bench(cfg: BenchConfig, out: Path) -> dict:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("config", type=Path, help="bench YAML (configs/bench/)")
-    p.add_argument("--out", type=Path, required=True, help="results folder")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--out", type=Path, required=True, help="results folder (written as OUT.partial, moved to OUT "
+                   "when complete)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a config value (YAML), e.g. --set repeats=1 or --set sequences=[out/data/a_x1] "
+                        "(repeatable)")
+    p.add_argument("--overwrite", action="store_true", help="replace an --out folder that holds files (without it "
+                   "such a folder is refused)")
 
 
 def run(args: argparse.Namespace) -> int:
     cfg = load_bench_config(args.config, args.overrides)
-    doc = bench(cfg, args.out)
+    doc = bench(cfg, args.out, overwrite=args.overwrite, source=str(args.config))
     print(f"bench: {len(doc['sequences'])} sequences in {doc['wall_s']:.0f} s -> {args.out}/results.json, tables.md, "
           f"pareto.png" + (", report.html" if (args.out / "report.html").exists() else ""))
     return 0

@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
 
     tuned = out / "tune_svgf"
     t = step("tune SVGF by gradient descent (a few steps)")
-    rc = cli_main(["tune", str(CONFIGS / "tune/smoke.yaml"), "--out", str(tuned),
+    rc = cli_main(["tune", str(CONFIGS / "tune/smoke.yaml"), "--out", str(tuned), "--overwrite",
                    "--set", f"data.train=[{data / 'smoke_x1'}]", "--set", f"data.val=[{data / 'smoke_x1'}]",
                    "--set", "data.renders=[]"])
     if rc != 0:
@@ -68,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
         import yaml
 
         overrides.append("methods=" + yaml.safe_dump(methods, default_flow_style=True).strip())
-    if cli_main(["bench", str(CONFIGS / "bench/smoke.yaml"), "--out", str(bench_out), *sum((["--set", o] for o in overrides), [])]) != 0:
+    if cli_main(["bench", str(CONFIGS / "bench/smoke.yaml"), "--out", str(bench_out), "--overwrite", *sum((["--set", o] for o in overrides), [])]) != 0:
         return 1
     import csv
 
