@@ -14,7 +14,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "there (default 1)")
     p.add_argument("--params", type=Path, help="classical filter params YAML (default: shipped defaults)")
     p.add_argument("--bake-params", action="store_true", help="classical: bake params as constants instead of graph inputs")
-    p.add_argument("--out", type=Path, required=True, help="output .onnx file")
+    p.add_argument("--out", type=Path, required=True, help="output .onnx file (written beside it under a temporary "
+                   "name, renamed when complete)")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing --out file (without it, it is "
+                   "refused)")
     p.add_argument("--fp16", action="store_true", help="float16 weights and I/O")
     p.add_argument("--opset", type=int, default=18, help="ONNX opset (default 18)")
     p.add_argument("--dynamo", action="store_true",
@@ -22,6 +25,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from rtdenoise.errors import OutputExistsError
+
+    if args.out.exists() and not args.overwrite:
+        raise OutputExistsError(f"{args.out}: exists; give --overwrite to replace it, or choose another --out")
     if args.method:
         from .onnx_filters import export_filter
 
@@ -29,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
                              fp16=args.fp16, dynamo=args.dynamo, scale=args.scale)
     else:
         if args.checkpoint is None:
-            raise SystemExit("rtdenoise export: give a CHECKPOINT or --method")
+            raise SystemExit("rtdenoise export: error: give a CHECKPOINT or --method")
         import torch
 
         from rtdenoise.models.infer import load_model

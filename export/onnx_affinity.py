@@ -19,6 +19,7 @@ import torch
 from torch import Tensor, nn
 
 import rtdenoise
+from rtdenoise.atomic import staged_file
 from rtdenoise.denoise.common.state import flatten, layout, unflatten
 from rtdenoise.frame import Frame
 from rtdenoise.models.affinity import CHANNELS, AffinityDenoiser, AffinityState
@@ -77,6 +78,13 @@ def example_inputs(step: AffinityStep, w: int, h: int, dtype=torch.float32) -> t
 def export_affinity(model: AffinityDenoiser, path: str | Path, scale: int = 1, opset: int = 18, fp16: bool = False,
                     train_config: dict | None = None) -> Path:
     """Export ``model`` for output size = ``scale`` x input size to ``path``; returns the path."""
+    with staged_file(path) as tmp:  # a killed export leaves no half-written graph under the final name
+        _export_affinity(model=model, path=tmp, scale=scale, opset=opset, fp16=fp16, train_config=train_config)
+    return Path(path)
+
+
+def _export_affinity(model: AffinityDenoiser, path: str | Path, scale: int = 1, opset: int = 18, fp16: bool = False,
+                     train_config: dict | None = None) -> Path:
     import onnx
 
     path = Path(path)

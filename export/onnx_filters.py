@@ -37,6 +37,7 @@ import torch
 from torch import Tensor, nn
 
 import rtdenoise
+from rtdenoise.atomic import staged_file
 from rtdenoise.channels import spec as channel_spec
 from rtdenoise.denoise import METHODS, method as method_module
 from rtdenoise.denoise.common.state import flatten, layout, unflatten
@@ -350,6 +351,13 @@ def export_filter(method: str, out: str | Path, params=None, bake: bool = False,
     knobs float32, cameras float64). ``dynamo``: torch.export instead of TorchScript tracing (the same graph,
     ~10x slower to export). ``scale``: the output is scale x the input size (a whole number; 1: input size).
     """
+    with staged_file(out) as tmp:  # a killed export leaves no half-written graph under the final name
+        _export_filter(method, tmp, params=params, bake=bake, opset=opset, fp16=fp16, dynamo=dynamo, scale=scale)
+    return Path(out)
+
+
+def _export_filter(method: str, out: str | Path, params=None, bake: bool = False, opset: int = 18,
+                   fp16: bool = False, dynamo: bool = False, scale: int = 1) -> Path:
     import onnx
 
     impl = method_module(method)

@@ -23,6 +23,7 @@ import torch
 from torch import Tensor, nn
 
 import rtdenoise
+from rtdenoise.atomic import staged_file
 from rtdenoise.frame import Frame
 from rtdenoise.models.infer import model_channels
 from rtdenoise.models.network import RecurrentDenoiser, RecurrentState, dummy_frame, output_size_for
@@ -68,6 +69,13 @@ def config_hash(model: RecurrentDenoiser, train_config: dict | None) -> str:
 def export_network(model: RecurrentDenoiser, path: str | Path, opset: int = 18, fp16: bool = False,
                    train_config: dict | None = None) -> Path:
     """Export ``model`` to ``path``; returns the path. Metadata describes inputs, state and conventions."""
+    with staged_file(path) as tmp:  # a killed export leaves no half-written graph under the final name
+        _export_network(model=model, path=tmp, opset=opset, fp16=fp16, train_config=train_config)
+    return Path(path)
+
+
+def _export_network(model: RecurrentDenoiser, path: str | Path, opset: int = 18, fp16: bool = False,
+                    train_config: dict | None = None) -> Path:
     import onnx
 
     path = Path(path)
