@@ -3,7 +3,8 @@
 Errors (exit 1): unreadable/unknown-version metadata, missing frames, missing channels, wrong sizes, wrong
 pixel types, truncated files, NaN/Inf in a G-buffer, normals not unit length on hit pixels, depth <= 0 on a hit,
 non-zero G-buffers on background pixels, frame 0 with motion, depth that is not the view-space z of position,
-positions that do not project onto pixel_centre + jitter, colour != diffuse + specular + emission.
+positions that do not project onto pixel_centre + jitter, colour != diffuse + specular + emission, frame files
+beyond the ``frames`` that sequence.json lists (left by another render).
 Warnings: NaN/Inf in radiance channels (renderers produce them; denoisers must cope).
 """
 
@@ -118,6 +119,13 @@ def validate_sequence(path: str | Path, check_references: bool = True) -> Report
     except FormatError as e:
         report.problems.append(str(e))
         return report
+    for sub in ("input", "reference"):
+        extra = sorted(p.name for p in (seq.path / sub).glob("*.exr")
+                       if not (p.stem.isdigit() and len(p.stem) == 4 and int(p.stem) < len(seq)))
+        if extra:
+            report.problems.append(f"{seq.path / sub}: {len(extra)} files beyond the {len(seq)} frames sequence.json "
+                                   f"lists ({', '.join(extra[:4])}{', ...' if len(extra) > 4 else ''}): left by "
+                                   f"another render?")
     for i in range(len(seq)):
         try:
             _check_frame(seq, i, report)
