@@ -9,6 +9,7 @@ Reading uses OpenEXR's ``InputFile`` because it decodes only the requested chann
 from __future__ import annotations
 
 import os
+import struct
 from pathlib import Path
 from typing import Iterable, Mapping
 
@@ -28,9 +29,91 @@ COMPRESSIONS = {
 }
 
 
+# scanlines per chunk of each compression (OpenEXR's numbering), for the layout check below
+_LINES_PER_CHUNK = {0: 1, 1: 1, 2: 1, 3: 16, 4: 32, 5: 16, 6: 32, 7: 32, 8: 32, 9: 256}
+_HEADER_READ = 1 << 20
+
+
+def _check_layout(path: Path) -> None:
+    """Refuse a file whose header or chunk table is inconsistent before OpenEXR decodes it: the C decoder trusts
+    some fields (a channel's sampling, the chunk offsets) and can crash the process on a corrupt value.
+
+    Checks: magic and version, a single-part scanline image (the format, docs/FORMAT.md), every attribute within
+    the file, channels of type uint/half/float with sampling 1, a known compression, a data window of positive
+    size, and an offset table whose every entry points at a chunk leader (its first scanline and packed size)
+    that lies within the file.
+    """
+    size = path.stat().st_size
+    with open(path, "rb") as fh:
+        head = fh.read(_HEADER_READ)
+
+        def bad(what: str) -> TruncatedFileError:
+            return TruncatedFileError(f"{path}: not a readable EXR file ({what})")
+
+        if len(head) < 8 or head[:4] != b"\x76\x2f\x31\x01":
+            raise bad("no EXR magic number")
+        (version,) = struct.unpack_from("<I", head, 4)
+        if version & 0xFF != 2 or version & 0x1A00:  # tiled (0x200), deep (0x800), multi-part (0x1000)
+            raise bad(f"version field {version:#x}: expected a single-part scanline image")
+        attrs, pos = {}, 8
+        try:
+            while head[pos] != 0:
+                end = head.index(b"\0", pos)
+                tend = head.index(b"\0", end + 1)
+                name, kind = head[pos:end].decode("utf-8"), head[end + 1:tend].decode("utf-8")
+                (n,) = struct.unpack_from("<i", head, tend + 1)
+                if n < 0 or tend + 5 + n > len(head):
+                    raise bad(f"attribute {name!r} runs past the header")
+                attrs[name] = head[tend + 5:tend + 5 + n]
+                if kind == "string":
+                    attrs[name].decode("utf-8")
+                pos = tend + 5 + n
+        except UnicodeDecodeError:
+            raise bad("an attribute name or text that is not UTF-8") from None
+        except (IndexError, ValueError, struct.error):
+            raise bad("header cut short") from None
+        for key in ("channels", "compression", "dataWindow"):
+            if key not in attrs:
+                raise bad(f"no {key!r} attribute")
+        ch, k = attrs["channels"], 0
+        while k < len(ch) and ch[k] != 0:
+            end = ch.find(b"\0", k)
+            if end < 0 or end + 17 > len(ch):
+                raise bad("channel list cut short")
+            try:  # the OpenEXR module crashes on a name that is not UTF-8
+                ch[k:end].decode("utf-8")
+            except UnicodeDecodeError:
+                raise bad(f"channel name {ch[k:end]!r} is not UTF-8") from None
+            ptype, xs, ys = struct.unpack_from("<i", ch, end + 1)[0], *struct.unpack_from("<ii", ch, end + 9)
+            if ptype not in (0, 1, 2) or xs != 1 or ys != 1:
+                raise bad(f"channel {ch[k:end].decode('latin-1')!r}: pixel type {ptype}, sampling {xs}x{ys}")
+            k = end + 17
+        compression = attrs["compression"][0] if attrs["compression"] else -1
+        if compression not in _LINES_PER_CHUNK:
+            raise bad(f"unknown compression {compression}")
+        x0, y0, x1, y1 = struct.unpack("<4i", attrs["dataWindow"][:16].ljust(16, b"\0"))
+        if x1 < x0 or y1 < y0 or (x1 - x0 + 1) * (y1 - y0 + 1) > 1 << 28:
+            raise bad(f"data window ({x0}, {y0})-({x1}, {y1})")
+        lines = _LINES_PER_CHUNK[compression]
+        chunks = (y1 - y0 + lines) // lines
+        table = pos + 1
+        fh.seek(table)
+        raw = fh.read(8 * chunks)
+        if len(raw) < 8 * chunks:
+            raise bad("chunk offset table cut short")
+        for offset in struct.unpack(f"<{chunks}Q", raw):
+            if not table + 8 * chunks <= offset <= size - 8:
+                raise bad(f"chunk offset {offset} outside the file ({size} bytes)")
+            fh.seek(offset)
+            y, packed = struct.unpack("<ii", fh.read(8))
+            if (y - y0) % lines or not y0 <= y <= y1 or packed < 0 or offset + 8 + packed > size:
+                raise bad(f"chunk at {offset}: scanline {y}, {packed} bytes")
+
+
 def _open(path: Path) -> OpenEXR.InputFile:
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such EXR file")
+    _check_layout(path)
     try:
         f = OpenEXR.InputFile(str(path))
     except Exception as e:  # OpenEXR raises plain exceptions for bad magic / short headers
