@@ -11,6 +11,7 @@ a file or folder under its final name is always whole.
 
 from __future__ import annotations
 
+import glob
 import json
 import os
 import shutil
@@ -36,6 +37,17 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> None:
 
 def write_json_atomic(path: str | os.PathLike, obj: Any) -> None:
     write_text_atomic(path, json.dumps(obj, indent=1))
+
+
+def pid_alive(pid: int) -> bool:
+    """Whether process ``pid`` is running (a temporary file named after a dead one is stale)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def describe_folder(path: Path) -> str:
@@ -120,6 +132,10 @@ def staged_file(path: str | os.PathLike) -> Iterator[Path]:
     renamed to ``path`` when the block completes, and removed when it raises."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    for stale in path.parent.glob(f"{glob.escape(path.stem)}.tmp*{glob.escape(path.suffix)}"):
+        pid = stale.name[len(path.stem) + 4:len(stale.name) - len(path.suffix)]
+        if pid.isdigit() and not pid_alive(int(pid)):  # left by a killed writer
+            stale.unlink(missing_ok=True)
     tmp = path.with_name(f"{path.stem}.tmp{os.getpid()}{path.suffix}")
     try:
         yield tmp
