@@ -103,15 +103,26 @@ def method_problems(k: int, spec: MethodSpec) -> list[str]:
     return problems
 
 
+def _disjoint(scale_lists: list[list[float] | None]) -> bool:
+    if any(s is None for s in scale_lists):
+        return False
+    flat = [round(x, 6) for s in scale_lists for x in s]
+    return len(flat) == len(set(flat))
+
+
 def config_problems(cfg: BenchConfig) -> list[str]:
     """Every problem of a bench config, found before the first method runs."""
     problems = data_problems(cfg.renders, cfg.sequences)
     for k, spec in enumerate(cfg.methods):
         problems += method_problems(k, spec)
-    names = [m.name for m in cfg.methods]
-    dup = sorted({n for n in names if names.count(n) > 1})
+    # one name is one row: specs may share it only when each serves its own scales (unet_x1 at 1x, unet_x2 at 2x)
+    by_name: dict[str, list] = {}
+    for m in cfg.methods:
+        by_name.setdefault(m.name, []).append(m.scales)
+    dup = sorted(n for n, scales in by_name.items() if len(scales) > 1 and not _disjoint(scales))
     if dup:
-        problems.append(f"methods: names {dup} are used twice (each is one row of the tables)")
+        problems.append(f"methods: names {dup} are used twice on the same scales (each name is one row of the "
+                        f"tables; give each spec its own `scales:` or its own name)")
     return problems
 
 

@@ -276,7 +276,8 @@ class AffinityDenoiser(nn.Module):
 
         out, factor_state = remodulate([filtered], [demod.factor], demod.emission, demod.color, guide.hit,
                                        cfg.albedo_eps, frame, cfg,
-                                       None if state.factors is None else state.factors.to(dtype), conf, ok)
+                                       None if state.factors is None else state.factors.to(dtype), conf, ok,
+                                       guide, prev_geometry)
         store = storer(demod.dtype)
         keep = filtered if cfg.feedback == "output" else temporal
         jitter = (frame.jitter if frame.jitter is not None else torch.zeros(b, 2)).to(torch.float32)
@@ -303,7 +304,8 @@ def macs_per_output_pixel(model: AffinityDenoiser, in_size: tuple[int, int] = (6
     """Multiply-accumulates per output pixel: the convolutions (counted with hooks on a real forward) and the
     filter taps (counted from the code: per tap, D subtractions + D multiply-adds for |f_p - f_q|^2, 1 for the
     bandwidth, 1 exp, 2 for kernel x hit, 3 + 1 for the weighted sum and the normaliser), the reprojection
-    (4 bilinear + 9 fallback taps of 4 history channels and 5 geometry tests) and the remodulation.
+    (4 bilinear + 9 fallback taps of 4 history channels and 5 geometry tests), the temporal gradients
+    (gradient_input) and the remodulation.
     Returns {"cnn", "filters", "total"} per output pixel."""
     total = [0]
 
@@ -326,7 +328,10 @@ def macs_per_output_pixel(model: AffinityDenoiser, in_size: tuple[int, int] = (6
     per_input_pixel = (cfg.levels * (cfg.taps ** 2 - 1) * per_tap  # a-trous levels
                        + 8 * (per_tap + 1)  # temporal kernel (its taps also read the confidence)
                        + 13 * (4 + 10)  # reprojection: 4 bilinear + 9 fallback taps, history + tests
-                       + 40)  # demodulation, blend, feature and parameter maps
+                       + 40  # demodulation, blend, feature and parameter maps
+                       # gradient_input, per 3x3 stratum: the 9-way brightest pick, 3 a-trous iterations of 9 taps
+                       # (~16 each: depth, normal and validity weights), lambda; and the luminance
+                       + ((9 * 3 + 3 * 9 * 16 + 10) / 9 + 5 if cfg.gradient_input else 0))
     upscaled = (wo, ho) != (w, h)
     # remodulation: TAAU gather of 7 factor channels (2 x 3 taps) + bicubic of the illumination (16 x 3) + the
     # blend at output size; at input size the factors' 3x3 box statistics (2 x 9 x 6) and their blend

@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import Field
 
 from rtdenoise.config import Strict
+from rtdenoise.denoise.common.reproject import ReprojectConfig
 
 # G-buffer inputs the network can take (each optional: a diffuse-only model drops the specular ones).
 MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "emission", "jitter")
@@ -70,14 +71,32 @@ class AffinityConfig(Strict):
     factor_box_sigma: float = Field(1.0, ge=0.0, le=15.0, description="the factors' history clamp box, in std")
     emission_minmax_box: bool = Field(True, description="the emission's history is clamped to the 3x3 min/max of "
                                       "this frame's emission (false: the albedo's mean +- sigma box)")
-    emission_surface_motion: float = Field(1e9, ge=0.0, le=1e9, description="the filters' per-surface emission read "
-                                           "of moving pixels; the network passes no geometry to it, so every pixel "
-                                           "is read as a static one whatever this is")
+    emission_surface_motion: float = Field(2.0, ge=0.0, le=1e9, description="pixels moving this far (input px) or "
+                                           "more read their emission history per surface (the filters' setting, "
+                                           "denoise/common/params.py; 1e9: never, every pixel read bilinearly)")
     emission_sample_hold: bool = Field(True, description="upscaling: each output pixel holds the emission of the "
                                        "last sample inside it (read with the nearest emitter's motion, clamped to "
                                        "this frame's 3x3 min/max); false: blended as the albedo")
     albedo_eps: float = Field(1e-3, gt=0.0, description="demodulation floor max(albedo, eps)")
     max_radiance: float = Field(65504.0, gt=1.0, description="input radiance ceiling (fireflies, +Inf)")
+
+    # the per-surface emission read (denoise/common/modulation.py surface_read) tests the taps as the network's
+    # reprojection does: ReprojectConfig's defaults, fixed
+    @property
+    def depth_tolerance(self) -> float:
+        return ReprojectConfig.depth_tolerance
+
+    @property
+    def normal_tolerance(self) -> float:
+        return ReprojectConfig.normal_tolerance
+
+    @property
+    def temperature(self) -> float:
+        return ReprojectConfig.temperature
+
+    @property
+    def fallback_3x3(self) -> bool:
+        return ReprojectConfig.fallback_3x3
 
 
 def model_config_of(blob: dict) -> ModelConfig | AffinityConfig:

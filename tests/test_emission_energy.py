@@ -18,6 +18,8 @@ Upscaling (docs/DENOISERS.md "Emission of sub-pixel emitters at 2x"), on a small
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 import torch
 
@@ -29,6 +31,7 @@ from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.sequence import Sequence
 
 pytestmark = pytest.mark.usefixtures("one_thread")
+ROOT = Path(__file__).resolve().parents[1]
 TEMPORAL = ("svgf", "asvgf", "relax")
 PREVIOUS_FORM = {"emission_minmax_box": False, "emission_surface_motion": 1e9}
 
@@ -106,3 +109,23 @@ def test_pixels_around_a_small_emitter_follow_its_motion():
     m = emitter_motion(emission, torch.ones(1, 1, 6, 6), motion)
     assert torch.equal(m[0, 0, 1:4, 1:4], torch.full((3, 3), 3.0))
     assert float(m[0, 0, 4:, :].max()) == 1.0 and float(m[0, 0, :, 4:].max()) == 1.0
+
+
+def test_the_network_reads_the_emission_history_per_surface_as_the_filters_do(glass):
+    """The committed affinity network: the same weights with the per-surface read off (``emission_surface_motion``
+    1e9, every pixel read bilinearly across the emitter's edge) lose the emitter's light (measured 0.85 against
+    0.96 on the 128x128 glass_shelf test sequence; here 0.87 against 0.92: what the network itself still loses on
+    glass is not the remodulation's, docs/MODELS.md)."""
+    from rtdenoise.models.infer import build_model, load_model, run_sequence
+
+    m = load_model(ROOT / "models" / "checkpoints" / "affinity.pt")
+    off = build_model(m.cfg.model_copy(update={"emission_surface_motion": 1e9})).eval()
+    off.load_state_dict(m.state_dict())
+
+    def net_energy(model):
+        with torch.no_grad():
+            outs = list(run_sequence(model, glass))
+        return evaluate_frames(outs, glass, with_flip=False, regions=False)["mean"]["energy"]
+
+    e, e_off = net_energy(m), net_energy(off)
+    assert 0.90 <= e <= 1.03 and e > e_off + 0.03, f"energy {e:.3f}, bilinear read {e_off:.3f}"

@@ -208,6 +208,26 @@ def test_bench_lists_every_config_problem_before_any_method_runs(tmp_path, confo
     assert not out.exists() and not (tmp_path / "bench.partial").exists()
 
 
+def test_bench_rows_may_share_a_name_only_on_disjoint_scales(conformance_dir):
+    """A row such as the U-Net's (unet_x1 at 1x, unet_x2 at 2x) is one name over two specs; the same scale twice
+    is an error. No committed bench config names a row twice."""
+    from rtdenoise.app.bench import BenchConfig, config_problems, load_bench_config
+
+    def problems(methods):
+        cfg = BenchConfig.model_validate({"sequences": [str(conformance_dir / "room_x1")], "methods": methods})
+        return [p for p in config_problems(cfg) if p.startswith("methods")]
+
+    unet = [{"name": "unet", "method": "neural", "model": "unet_x1.pt", "scales": [1.0]},
+            {"name": "unet", "method": "neural", "model": "unet_x2.pt", "scales": [2.0]}]
+    assert problems(unet) == []
+    clash = [unet[0], {**unet[1], "scales": [1.0, 2.0]}]
+    assert problems(clash) and "same scales" in problems(clash)[0]
+    assert problems([unet[0], {**unet[1], "scales": None}])
+    for path in sorted((ROOT / "configs" / "bench").glob("*.yaml")):
+        cfg = load_bench_config(path)
+        assert [p for p in config_problems(cfg) if "used twice" in p] == [], path
+
+
 def test_tune_and_bench_set_have_help_text():
     for cmd in ("tune", "bench"):
         r = cli(cmd, "--help")

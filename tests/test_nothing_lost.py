@@ -94,7 +94,9 @@ def test_render_killed_and_rerun_equals_an_uninterrupted_render(tmp_path):
                        lambda: (out / "a_x1" / "input" / "0000.exr").exists(), 1.5, seed=1)
     for f in out.rglob("[0-9][0-9][0-9][0-9].exr"):  # whatever is under a final name is a whole frame
         assert exr_info(f)[0] in ((16, 16), (8, 8)) and "color" in exr_contents(f)
-    assert not (out / "b_x2" / "sequence.json").exists()
+    for name in ("a_x1", "b_x2"):  # a sequence.json (written as each sequence completes) only beside all its frames
+        if (out / name / "sequence.json").exists():
+            assert all((out / name / d / f"{t:04d}.exr").exists() for d in ("input", "reference") for t in range(2))
     run("render", cfg, "--out", out, "--no-progress")
     assert list(out.rglob("*.tmp*")) == []
     a, b = folder_files(tmp_path / "clean"), folder_files(out)

@@ -68,7 +68,7 @@ def plot_run(run: Path, png: Path | None = None, earlier: tuple[Path, ...] = ())
         b.legend(fontsize=8)
     fig.suptitle(" -> ".join(Path(p).name for p in (*earlier, run)))
     fig.tight_layout()
-    png = png or run / "curves.png"
+    png = Path(png) if png else Path(run) / "curves.png"
     tmp = png.with_name(png.name + ".tmp.png")  # matplotlib picks the format from the suffix
     fig.savefig(tmp, dpi=110)
     plt.close(fig)
