@@ -19,6 +19,8 @@ Differences from Falcor, each for a reason:
 - the history is read with PyTorch's bicubic (a = -0.75) instead of Catmull-Rom (a = -0.5), and with the motion
   of the pixel itself, not the longest motion of its 3x3 neighbourhood;
 - the clamp box is widened to hold the current pixel, so a static noise-free image is a fixed point;
+- the blend's luminance is limited to the brightest pixel of the current 3x3 before the inverse tonemap, whose
+  1 / (1 - luma) amplifies a luma that reaches 1 (bicubic overshoot at an emitter's rim);
 - no anti-flicker term (Falcor's default has one; not implemented).
 At an output size above the input size (upscaling methods) it runs at output size, with the motion vectors
 upsampled and scaled: the history then also gathers sub-pixel detail over the jitter sequence.
@@ -65,6 +67,14 @@ def _untonemap(t: Tensor) -> Tensor:
     return t / (1 - luminance(t)).clamp_min(1e-6)
 
 
+def _limit_luma(t: Tensor, ceiling: Tensor) -> Tensor:
+    """``t`` (tonemapped) scaled down where its luminance exceeds ``ceiling`` (< 1): the inverse tonemap divides by
+    1 - luma, so a luma at or above 1 (a bicubic overshoot at an emitter's rim inside a mean + sigma box that
+    reaches above the brightest pixel) would come back up to 1e6 times brighter."""
+    lum = luminance(t)
+    return t * torch.where(lum > ceiling, ceiling / lum.clamp_min(1e-30), torch.ones_like(lum))
+
+
 def motion_at(motion: Tensor, size: tuple[int, int]) -> tuple[Tensor, Tensor]:
     """Motion vectors (B, 2, h, w) in input pixels, finite, at ``size`` (W, H) (nearest), and the per-axis
     output/input scale (1, 2, 1, 1) that turns them into output pixels."""
@@ -102,6 +112,8 @@ def step(color: Tensor, motion: Tensor | None, state: State | None, params: Para
     # pulled towards its neighbours every frame, even on a static, noise-free image
     hist = box_clamp(hist, y, 1, params.color_box_sigma, torch.ones_like(y[:, :1]))
     a = params.alpha + (1 - params.alpha) * (1 - on)  # no history off screen: take the current frame
-    out_y = hist + a * (y - hist)
-    out = _untonemap(ycocg_to_rgb(out_y)).clamp(0.0, big)
-    return out.to(dtype), State(out_y)
+    out_t = ycocg_to_rgb(hist + a * (y - hist))
+    # no brighter than the brightest pixel of the current 3x3 (the box's own range)
+    out_t = _limit_luma(out_t, F.max_pool2d(luminance(_tonemap(c)), 3, stride=1, padding=1))
+    out = _untonemap(out_t).clamp(0.0, big)
+    return out.to(dtype), State(rgb_to_ycocg(out_t))

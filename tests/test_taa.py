@@ -49,13 +49,27 @@ def test_off_screen_history_is_not_used():
     assert torch.allclose(out, b, atol=1e-5)
 
 
+def test_an_emitter_rim_is_never_brighter_than_the_emitter():
+    """A 1e4 emitter whose edge moved 1 px while the motion says 0.5 px: the bicubic history overshoots the rim
+    (tonemapped luma 1.09) inside a mean + sigma box that also reaches above 1; the inverse tonemap of such a luma
+    divided by its 1e-6 floor and lit 24 pixels at 1e6. The output stays within the brightest input."""
+    prev = torch.zeros(1, 3, 8, 12)
+    prev[..., :7] = 1e4
+    cur = torch.zeros(1, 3, 8, 12)
+    cur[..., :6] = 1e4
+    motion = torch.zeros(1, 2, 8, 12)
+    motion[:, 0] = 0.5
+    out = run([prev, cur], [None, motion])[-1]
+    assert float(out.max()) <= 1e4 * 1.001, float(out.max())
+
+
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf"), 1e6, 65504.0])
 def test_extreme_values_stay_finite_and_local(bad):
     torch.manual_seed(1)
     frames = [torch.rand(1, 3, 9, 9) for _ in range(6)]
     frames[2] = frames[2].clone()
     frames[2][:, :, 4, 4] = bad
-    motions = [torch.full((1, 2, 9, 9), float("nan"))] + [torch.zeros(1, 2, 9, 9)] * 5  # NaN motion: treated as 0
+    motions = [torch.full((1, 2, 9, 9), float("nan"))] + [torch.zeros(1, 2, 9, 9)] * 5  # NaN motion: no history
     outs = run(frames, motions)
     assert all(torch.isfinite(o).all() for o in outs)
     # the clamp to the current neighbourhood removes a one-frame firefly from the next frame's output
