@@ -18,6 +18,8 @@ import math
 import torch
 from torch import Tensor
 
+from .resample import OFF_SCREEN
+
 
 def radical_inverse(index: int, base: int) -> float:
     """Van der Corput radical inverse of ``index`` in ``base`` (index >= 1 gives values in (0, 1))."""
@@ -59,16 +61,20 @@ def project(points: Tensor, to_world: Tensor, fov_x: Tensor, size: tuple[int, in
         size: image (W, H) in pixels of the target frame.
 
     Returns:
-        (pixel (B, 2, H, W) with x right, y down, in pixels; view z (B, 1, H, W)).
+        (pixel (B, 2, H, W) with x right, y down, in pixels; view z (B, 1, H, W)). A point on or behind the camera
+        plane (z <= 0) has no projection (the division would mirror it onto the image): its pixel is
+        (-OFF_SCREEN, -OFF_SCREEN), outside any image, so a reprojection through it finds no history.
     """
     w, h = size
     c = world_to_camera(points, to_world)
     z = c[:, 2:3]
     k = focal_scale(fov_x).to(points.dtype).view(-1, 1, 1, 1)
-    safe_z = torch.where(z.abs() > 1e-12, z, torch.full_like(z, 1e-12))
+    ahead = z > 1e-12
+    safe_z = torch.where(ahead, z, torch.ones_like(z))
     u = 0.5 - (c[:, 0:1] / safe_z) * k
     v = 0.5 - (c[:, 1:2] / safe_z) * k * (w / h)
-    return torch.cat([u * w, v * h], 1), z
+    pixel = torch.cat([u * w, v * h], 1)
+    return torch.where(ahead, pixel, torch.full_like(pixel, -OFF_SCREEN)), z
 
 
 def pixel_centres(size: tuple[int, int], jitter: Tensor | None = None, dtype=torch.float32) -> Tensor:

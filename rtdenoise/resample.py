@@ -11,9 +11,15 @@ import torch.nn.functional as F
 from torch import Tensor
 
 
+OFF_SCREEN = 1e4  # px: a motion this large leaves any image, so the pixel has no history
+
+
 def finite_motion(motion: Tensor) -> Tensor:
-    """Motion vectors with NaN / Inf replaced by 0 and clamped to +-1e4 px (far off screen: the history is dropped)."""
-    return torch.nan_to_num(motion, nan=0.0, posinf=0.0, neginf=0.0).clamp(-1e4, 1e4)
+    """Motion vectors made safe to warp with: clamped to +-``OFF_SCREEN`` px, and NaN / Inf sent off screen, so a
+    pixel whose motion is unknown has no history (never the history of the pixel it sits on). The one rule of
+    every stage that reads motion (the filters' reprojection and factors, TAA, the networks; docs/FORMAT.md)."""
+    return torch.nan_to_num(motion, nan=OFF_SCREEN, posinf=OFF_SCREEN, neginf=-OFF_SCREEN).clamp(-OFF_SCREEN,
+                                                                                                OFF_SCREEN)
 
 
 def output_grid(out_size: tuple[int, int], like: Tensor) -> Tensor:

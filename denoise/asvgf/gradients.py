@@ -75,9 +75,18 @@ def filter_gradients(grad: Tensor, geo: Tensor, iterations: int, sigma_n) -> Ten
     return grad
 
 
+LAMBDA_FLOOR = 1e-2  # x the frame's mean Delta': Q2RTX's absolute 1e-3 at a mean luminance of 0.1
+
+
 def antilag_lambda(grad: Tensor, tolerance, dilate: bool) -> Tensor:
-    """lambda = clamp(max(0, |delta'| - tolerance) / (Delta' + 1e-3), 0, 1), then its 3x3 max (Q2RTX)."""
-    lam = ((grad[:, 0:1].abs() - tolerance).clamp_min(0) / (grad[:, 1:2].clamp_min(0) + 1e-3)).clamp(0, 1)
+    """lambda = clamp(max(0, |delta'| - tolerance) / (Delta' + floor), 0, 1), then its 3x3 max (Q2RTX).
+
+    Q2RTX's floor is an absolute 1e-3, which a scene darker than that never overcomes (lambda stays near 0 however
+    its light changes); here it is ``LAMBDA_FLOOR`` x the frame's mean Delta', so lambda does not depend on the
+    exposure."""
+    delta_max = grad[:, 1:2].clamp_min(0)
+    floor = LAMBDA_FLOOR * delta_max.mean((1, 2, 3), keepdim=True) + 1e-30
+    lam = ((grad[:, 0:1].abs() - tolerance).clamp_min(0) / (delta_max + floor)).clamp(0, 1)
     if dilate:
         lam = F.max_pool2d(lam, 3, stride=1, padding=1)
     return lam

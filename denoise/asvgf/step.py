@@ -9,7 +9,7 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 
 from ..common.color import luminance
-from ..common.precision import storer
+from ..common.precision import encode_moments, storer
 from ..common.checks import check_frame
 from ..common.modulation import demodulate, remodulate
 from ..common.reproject import PrevGeometry, guard_history
@@ -67,7 +67,7 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_fre
         [filtered], [demod.factor], demod.emission, demod.color, demod.guide.hit, params.albedo_eps, frame, params,
         None if state is None else state.factors, conf, ok, demod.guide, None if state is None else state.prev)
     store = storer(demod.dtype)
-    new_state = ASVGFState(store(feedback), store(moments), store(h),
+    new_state = ASVGFState(store(feedback), store(encode_moments(moments)), store(h),
                            PrevGeometry.of(demod.guide, frame.jitter, frame.camera, store),
                            factors=None if factor_state is None else store(factor_state),
                            valid=None if ok is None else torch.ones_like(state.valid),

@@ -32,6 +32,7 @@ from torch import Tensor
 
 from rtdenoise.camera import pixel_centres, project
 from rtdenoise.frame import Camera
+from rtdenoise.resample import finite_motion
 
 from .gbuffer import Guide
 from .state import Slot, carried, history_ok, parts
@@ -105,10 +106,11 @@ def soft_step(x: Tensor, temperature: float) -> Tensor:
 def previous_coords(frame_motion: Tensor, jitter: Tensor | None, prev_jitter: Tensor | None) -> Tensor:
     """Buffer-index coordinates (B, 2, H, W) in the previous frame: centre + jitter_t + motion - 0.5 - jitter_{t-1}.
 
-    Non-finite motion vectors are sent far off screen, so that pixel simply has no history.
+    Non-finite motion vectors are sent far off screen (:func:`rtdenoise.resample.finite_motion`), so that pixel
+    simply has no history.
     """
     h, w = frame_motion.shape[-2:]
-    motion = torch.nan_to_num(frame_motion.float(), nan=1e7, posinf=1e7, neginf=-1e7).clamp(-1e7, 1e7)
+    motion = finite_motion(frame_motion.float())
     pc = pixel_centres((w, h), None if jitter is None else jitter.float())
     pj = torch.zeros(1, 2, 1, 1) if prev_jitter is None else prev_jitter.float().view(-1, 2, 1, 1)
     return pc + motion - 0.5 - pj

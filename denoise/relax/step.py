@@ -18,7 +18,7 @@ from .atrous import relax_atrous, variance_of, young_spatial_mean
 from .demodulate import DEMOD_EPS, Signals, demodulate_signals
 from .history_clamp import history_clamp
 from .history_fix import history_fix
-from .pack import fast, history, slow
+from .pack import fast, history, slow, stored
 from .params import RelaxParams, RelaxState, pixel_radius
 from .prepass import prepass
 from .temporal import fresh, temporal
@@ -131,7 +131,7 @@ def filter_and_remodulate(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tens
                                    prev_factors, confidence, history_ok, g, prev_geometry)
     store = storer(s.dtype)
     # the history fed back is the clamped temporal result, not the a-trous output (NRD)
-    new_state = RelaxState(store(d_pack), None if spec_res is None else store(spec_res[0]),
+    new_state = RelaxState(store(stored(d_pack)), None if spec_res is None else store(stored(spec_res[0])),
                            PrevGeometry.of(g, frame.jitter, frame.camera, store),
                            None if factor_state is None else store(factor_state),
                            None if history_ok is None else torch.ones_like(history_ok, dtype=s.dtype))

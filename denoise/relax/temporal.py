@@ -25,7 +25,7 @@ from ..common.color import lerp, luminance
 from ..common.reproject import PrevGeometry, ReprojectConfig, history_coords, previous_coords, reproject
 from ..common.taps import Padded
 from .demodulate import Signals
-from .pack import CHANNELS, fast, history, moments, pack, slow
+from .pack import CHANNELS, fast, history, loaded, moments, pack, slow
 
 
 ENVIRONMENT_DISTANCE = 1e3  # the hit distance of a reflection ray that escaped (0 in format v1)
@@ -159,8 +159,8 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
     motion = frame.motion if frame.motion is not None else torch.zeros_like(s.color[:, :2])
     coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(dtype)
     at = None if params.history_at_sample else history_coords(motion).to(dtype)
-    packs = [state.diffuse.to(dtype)] + ([state.specular.to(dtype)] if specular is not None and
-                                       state.specular is not None else [])
+    packs = [loaded(state.diffuse.to(dtype))] + ([loaded(state.specular.to(dtype))] if specular is not None and
+                                                 state.specular is not None else [])
     hist, conf = reproject(coords, s.guide, state.prev, torch.cat(packs, 1), cfg, at)
     d = accumulate(diffuse, hist[:, :CHANNELS], conf, params.max_accumulated_frames_diffuse, params.fast_history_frames,
                    params.moments_at_slow_rate)
@@ -173,7 +173,7 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
         vcoords = virtual_coords(s, frame, state.prev, s.specular_hitdist if s.specular_hitdist is not None
                                  else torch.zeros_like(s.guide.depth), coords, params)
         vat = None if at is None else at + (vcoords - coords)  # the history moves with the virtual point too
-        vh, vc = reproject(vcoords, s.guide, state.prev, state.specular.to(dtype), cfg, vat)
+        vh, vc = reproject(vcoords, s.guide, state.prev, loaded(state.specular.to(dtype)), cfg, vat)
         cam = frame.camera.to_world[:, :3, 3].to(dtype).view(-1, 3, 1, 1)
         v = cam - s.guide.position
         v = v / v.norm(dim=1, keepdim=True).clamp_min(1e-8)

@@ -82,7 +82,8 @@ class SVGFState:
 
     illumination: Tensor = carried(("B", 3, "H", "W"), "demodulated colour history: the feedback a-trous level's "
                                    "output (linear, / albedo; feedback_level -1: the temporal result)")
-    moments: Tensor = carried(("B", 2, "H", "W"), "temporally integrated (L, L^2) of the new samples' luminance")
+    moments: Tensor = carried(("B", 2, "H", "W"), "temporally integrated (L, L^2) of the new samples' luminance, "
+                              "stored as (L, sqrt L^2) (denoise/common/precision.py)")
     history: Tensor = carried(("B", 1, "H", "W"), "history length h in frames (1 after a reset, capped at "
                               "max_history)")
     prev: PrevGeometry = nested(PrevGeometry)

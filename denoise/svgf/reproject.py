@@ -9,6 +9,7 @@ from rtdenoise.frame import Frame
 
 from ..common.color import lerp, luminance
 from ..common.modulation import Demodulated
+from ..common.precision import decode_moments
 from ..common.reproject import ReprojectConfig, history_coords, previous_coords, reproject
 from ..common.state import select_history
 
@@ -31,7 +32,7 @@ def reproject_history(frame: Frame, demod: Demodulated, state, params, extra: Te
     read at the jittered sample, the history at the pixel centre + motion (``history_at_sample``: at the sample
     too; denoise/common/reproject.py)."""
     dtype = demod.compute_dtype
-    parts = [state.illumination.to(dtype), state.moments.to(dtype), state.history.to(dtype)]
+    parts = [state.illumination.to(dtype), decode_moments(state.moments.to(dtype)), state.history.to(dtype)]
     packed = torch.cat(parts + ([extra.to(dtype)] if extra is not None else []), 1)
     motion = frame.motion if frame.motion is not None else torch.zeros_like(demod.color[:, :2])
     coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(dtype)
