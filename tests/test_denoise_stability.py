@@ -137,6 +137,22 @@ def test_offscreen_motion_means_no_history(method, room):
 
 
 @pytest.mark.parametrize("method", METHODS)
+def test_nan_motion_means_no_history(method, room):
+    """Motion vectors NaN on every frame (a file ``validate`` would refuse): the filters treat them as unknown, so
+    each frame is as if it were the first, exactly as with off-screen motion (never the history of the pixel the
+    sample sits on, which a NaN read as 0 motion gave the supersampled factors)."""
+    frames = [dataclasses.replace(f, motion=torch.full_like(f.motion, float("nan"))) for f in window(room)]
+    params = None
+    if method == "relax":
+        from rtdenoise.denoise.relax import Params
+        params = Params(virtual_motion=False)
+    outs, state = run(method, frames, params)
+    assert all_finite(outs, state)
+    alone, _ = run(method, frames[-1:], params)
+    assert float((outs[-1] - alone[-1]).abs().max()) < 1e-5
+
+
+@pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("size", [(1, 1), (2, 3), (7, 5)])
 def test_tiny_and_odd_sizes(method, size, room):
     w, h = size
