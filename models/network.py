@@ -6,10 +6,12 @@
                   -> U-Net (3 levels, size multiple 4) -> head
     head (kpn):   softmax weights over candidates {warped history, splat, bilinear input, U-Net's own colour}
     head (direct): the U-Net's colour
+    ceiling:      at most the brightest log illumination of the input and the history (black in, black out)
     output:       expm1(log illumination) * upsampled albedo + upsampled emission
 
 All recurrent state is explicit (:class:`RecurrentState`): the previous log illumination at output size and the
-hidden tensor. Frame 0 (``state=None``) starts from the upsampled current frame.
+hidden tensor. Frame 0 (``state=None``) starts from the upsampled current frame, and so does every pixel whose
+history is off screen (a camera cut: a whole frame of them is frame 0 exactly).
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from rtdenoise.frame import Frame
 from .blocks import ConvReLU, concat, conv, pool, upsample
 from .config import ModelConfig
 from .encoding import demodulation_albedo, emission_of, feature_channels, gbuffer_features, illumination, log_decode
-from .warp import jitter_splat, motion_at_output, upsample_to, warp_previous_output
+from .warp import finite_motion, jitter_splat, motion_at_output, upsample_to, warp_previous_output
 
 SIZE_MULTIPLE = 4  # two 2x poolings at output size
 
@@ -101,13 +103,14 @@ class RecurrentDenoiser(nn.Module):
             if state is None:
                 state = RecurrentState.reset(illum.shape[0], self.n_hidden, out_size, illum)
             motion = frame.motion if frame.motion is not None else frame.color.new_zeros(frame.color.shape[0], 2, h, w)
-            m_out = motion_at_output(torch.nan_to_num(motion).clamp(-4096.0, 4096.0), jitter, cfg.scale, out_size)
+            m_out = motion_at_output(finite_motion(motion), jitter, cfg.scale, out_size)
             warped, onscreen = warp_previous_output(concat(state.illum, state.hidden), m_out, cfg.scale)
-            v = state.valid.to(illum.dtype)
-            hist = v * warped[:, :3] + (1 - v) * bilinear  # no history: start from the current frame
+            # a pixel whose history is off screen (a camera cut, NaN motion) has none, as on frame 0: the
+            # current frame takes the history's place, so a whole frame of it is the first frame exactly
+            v = state.valid.to(illum.dtype) * onscreen
+            hist = v * warped[:, :3] + (1 - v) * bilinear
             hidden = v * warped[:, 3:]
-            onscreen = v * onscreen
-            parts += [hist, onscreen, hidden]
+            parts += [hist, v, hidden]
             candidates.insert(0, hist)
 
         x = concat(*parts)
@@ -130,7 +133,10 @@ class RecurrentDenoiser(nn.Module):
         else:
             out_illum = y[:, :3] + bilinear  # residual over the bilinear input
             new_hidden = y[:, 3:]
-        out_illum = out_illum.clamp(0.0, 11.0)  # log domain: keeps expm1 finite in fp16
+        # log domain: keeps expm1 finite in fp16; and no brighter than the brightest input or history it was made
+        # from, so the U-Net's own colour cannot light a black frame
+        ceiling = torch.stack([c.amax((1, 2, 3), keepdim=True) for c in candidates]).amax(0)
+        out_illum = torch.minimum(out_illum.clamp(0.0, 11.0), ceiling)
 
         albedo = upsample_to(demodulation_albedo(frame, spec), out_size)
         emission = upsample_to(emission_of(frame), out_size)

@@ -11,7 +11,7 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor
 
-from rtdenoise.resample import output_grid, sample, warp_previous_output  # noqa: F401  (re-exported)
+from rtdenoise.resample import finite_motion, output_grid, sample, warp_previous_output  # noqa: F401  (re-exported)
 
 
 def motion_at_output(motion: Tensor, jitter: Tensor, scale: float, out_size: tuple[int, int]) -> Tensor:
