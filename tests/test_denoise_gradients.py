@@ -105,14 +105,18 @@ def test_gradients_reach_every_knob(method, room):
     # weights let mix, a wider lobe and plane tolerance (at the defaults its gradient was 4e-25 by the luck of
     # the prepass taps' rotation, then exactly 0 under another rotation hash); ReLAX's clamp and antilag skip
     # pixels the history fix rebuilt (h <= history_fix_frames, all of them in 3 frames: the fix is off here) and
-    # its reset acts only where the slow history leaves the input's 5x5 mean by more than the sigma tolerances
+    # its reset acts only where the slow history leaves the input's 5x5 mean by more than the sigma tolerances;
+    # the firefly clamp's history bound acts only where it is above the neighbourhood's bound and a sample above
+    # both (a tight neighbourhood ratio and a history bound of mean + 0.5 std)
     settings = {"svgf": {"temperature": 8.0}, "asvgf": {"temperature": 8.0, "adaptive_levels": False},
                 "relax": {"temperature": 8.0, "fast_history_frames": 1, "history_fix_frames": 0},
                 "bilateral": {}}[method]
-    knobs = {"svgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "factor_alpha": 0.6},
+    firefly = {"firefly_ratio": 1.0, "firefly_sigma": 0.5}
+    knobs = {"svgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "factor_alpha": 0.6, **firefly},
              "relax": {"lobe_angle_fraction": 0.9, "depth_threshold": 0.03, "factor_alpha": 0.6,
-                       "antilag_spatial_sigma_scale": 0.5, "antilag_temporal_sigma_scale": 0.1},
-             "asvgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "gradient_tolerance": 0.01, "factor_alpha": 0.6},
+                       "antilag_spatial_sigma_scale": 0.5, "antilag_temporal_sigma_scale": 0.1, **firefly},
+             "asvgf": {"alpha_color": 0.6, "alpha_moments": 0.6, "gradient_tolerance": 0.01, "factor_alpha": 0.6,
+                       **firefly},
              "bilateral": {"sigma_albedo": 0.5}}[method]
     params = method_module(method).Params(**settings)
     params = dataclasses.replace(params, **{k: torch.tensor(v) for k, v in knobs.items()})

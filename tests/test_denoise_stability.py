@@ -82,6 +82,38 @@ def test_firefly_stays_finite_and_bounded(method, value, room):
     assert max(float(o.max()) for o in outs) <= 65504.0 * 1.001
 
 
+def with_fireflies(frames, value, count, seed=0):
+    """``count`` random pixels per frame set to ``value`` in the colour and its diffuse part (and the re-shaded
+    sample A-SVGF reads): the 1-spp output near a small bright light, or a renderer's +Inf."""
+    g = torch.Generator().manual_seed(seed)
+    out = []
+    for f in frames:
+        h, w = f.color.shape[-2:]
+        idx = torch.randperm(h * w, generator=g)[:count]
+        changed = {}
+        for name in ("color", "diffuse", "reshade"):
+            t = getattr(f, name).clone()
+            t[..., idx // w, idx % w] = value
+            changed[name] = t
+        out.append(dataclasses.replace(f, **changed))
+    return out
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("value, count", [(1e6, 20), (float("inf"), 8)], ids=["20 at 1e6", "8 at +Inf"])
+def test_fireflies_stay_local(method, value, count, room):
+    """Fireflies in every frame of the whole conformance room (64x64): on each frame at most 1 % of the pixels
+    differ by more than 0.05 (tonemapped) from the same frames without them. Without the firefly clamp SVGF and
+    ReLAX changed 80-90 % of the pixels from frame 1 on, the bilateral 18-21 %, A-SVGF up to 68 %."""
+    from rtdenoise.metrics import tonemap
+
+    clean, _ = run(method, room)
+    dirty, state = run(method, with_fireflies(room, value, count))
+    assert all_finite(dirty, state)
+    changed = [float(((tonemap(a) - tonemap(b)).abs().amax(1) > 0.05).float().mean()) for a, b in zip(dirty, clean)]
+    assert max(changed) <= 0.01, [f"{c:.2%}" for c in changed]
+
+
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), float("-inf")])
 def test_nonfinite_colour_never_enters_history(method, bad, room):

@@ -47,7 +47,7 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_fre
     if not branch_free:
         check_frame(frame, "asvgf.step", "depth", "normal")
     demod = demodulate(frame, params.max_radiance, params.albedo_eps, need_position=frame.camera is not None,
-                   specular_in_albedo=params.specular_in_albedo)
+                       specular_in_albedo=params.specular_in_albedo)
     state, ok = guard_history(state, frame, branch_free)
     lam_prev = None
     if state is not None and frame.reshade is not None and state.luminance is not None:

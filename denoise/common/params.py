@@ -58,6 +58,27 @@ def emission_sample_hold_setting():
                    "this project (docs/DENOISERS.md 'Emission of sub-pixel emitters at 2x')")
 
 
+# the firefly clamp (denoise/common/firefly.py), measured on val 1x (docs/DENOISERS.md "Firefly clamp"): the
+# temporal filters' ratio with their history's bound, the spatial-only bilateral's a tighter one (it gains from it)
+FIREFLY_RATIO_TEMPORAL = 2.5
+FIREFLY_RATIO_SPATIAL = 1.5
+FIREFLY_SIGMA = 5.0
+
+
+def firefly_ratio_knob(default: float = FIREFLY_RATIO_TEMPORAL):
+    """The input firefly clamp every classical method runs before its history (denoise/common/firefly.py)."""
+    return knob(default, 1.0, 1e6, "firefly clamp: a surface pixel's input luminance is limited to this x the third "
+                "brightest of its 24 neighbours (5x5), before any history or blur (1e6: off)",
+                "this project (docs/DENOISERS.md 'Firefly clamp')")
+
+
+def firefly_sigma_knob():
+    """The temporal filters' firefly clamp also keeps a sample its own reprojected history makes plausible."""
+    return knob(FIREFLY_SIGMA, 0.0, 1e6, "the firefly clamp keeps a sample up to its reprojected history's luminance "
+                "mean + this x std where that is higher than the neighbourhood's bound (1e6: no clamp where there "
+                "is history)", "this project (docs/DENOISERS.md 'Firefly clamp')")
+
+
 class ParamsError(ValueError):
     pass
 

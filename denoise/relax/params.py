@@ -7,7 +7,8 @@ from dataclasses import dataclass
 from torch import Tensor
 
 from ..common.params import (ParamsBase, emission_minmax_box_setting, emission_sample_hold_setting,
-                             emission_surface_motion_setting, factors_at_output_setting, knob, setting)
+                             emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
+                             firefly_sigma_knob, knob, setting)
 from ..common.reproject import PrevGeometry
 from ..common.state import carried, nested, validity
 
@@ -50,6 +51,8 @@ class RelaxParams(ParamsBase):
     depth_tolerance: Tensor = knob(10.0, 0.5, 100.0, "reprojection depth test (SVGF form, see temporal.py)",
                                    "Falcor 10")
     normal_tolerance: Tensor = knob(16.0, 0.5, 100.0, "reprojection normal test (SVGF form)", "Falcor 16")
+    firefly_ratio: Tensor = firefly_ratio_knob()
+    firefly_sigma: Tensor = firefly_sigma_knob()
     max_accumulated_frames_diffuse: int = setting(30, "slow history cap", "NRD 30", (1, 255))
     max_accumulated_frames_specular: int = setting(30, "slow history cap", "NRD 30", (1, 255))
     fast_history_frames: int = setting(6, "fast history cap (the clamp box source)", "NRD 6", (1, 255))
@@ -119,7 +122,8 @@ class RelaxState:
 
     diffuse: Tensor = carried(("B", 9, "H", "W"), "diffuse history, packed (relax/pack.py): slow colour 0:3 and "
                               "fast colour 3:6 (demodulated by NRD's diffuse factor, linear), luminance moments "
-                              "(L, L^2) 6:8 (at the slow or the fast rate: moments_at_slow_rate), history length "
+                              "(L, L^2) 6:8, stored as (L, sqrt L^2) (denoise/common/precision.py; at the slow or the fast rate: "
+                              "moments_at_slow_rate), history length "
                               "8:9; the clamped temporal result (after history fix, clamp and antilag, before "
                               "anti-firefly and the a-trous)")
     specular: Tensor | None = carried(("B", 9, "H", "W"), "the same for the specular signal (None when the scene "

@@ -1,7 +1,10 @@
-"""ReLAX step (NRD order): hit-distance reconstruction, pre-pass, temporal accumulation, history fix, history
-clamping and antilag, anti-firefly, a-trous, remodulation; per signal (diffuse, and specular when the scene has it)."""
+"""ReLAX step (NRD order): hit-distance reconstruction, firefly clamp, pre-pass, temporal accumulation, history
+fix, history clamping and antilag, anti-firefly, a-trous, remodulation; per signal (diffuse, and specular when the
+scene has it). The firefly clamp reads the reprojected histories, so they are read before the pre-pass."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import torch
 from torch import Tensor
@@ -10,6 +13,7 @@ from rtdenoise.frame import Frame
 
 from ..common.precision import storer
 from ..common.checks import check_frame
+from ..common.firefly import clamp_fireflies, history_bound
 from ..common.modulation import remodulate
 from ..common.reproject import PrevGeometry, guard_history
 from ..common.state import select_history
@@ -18,10 +22,10 @@ from .atrous import relax_atrous, variance_of, young_spatial_mean
 from .demodulate import DEMOD_EPS, Signals, demodulate_signals
 from .history_clamp import history_clamp
 from .history_fix import history_fix
-from .pack import fast, history, slow, stored
+from .pack import fast, history, moments, slow, stored
 from .params import RelaxParams, RelaxState, pixel_radius
 from .prepass import prepass
-from .temporal import fresh, temporal
+from .temporal import fresh, reproject_histories, temporal
 
 BASE = ("color", "albedo", "specular_albedo", "normal", "depth", "position", "motion", "roughness", "diffuse",
         "diffuse_hitdist")
@@ -59,14 +63,32 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
     if not branch_free:
         check_frame(frame, "relax.step", "depth", "normal", "position")
     s = demodulate_signals(frame, params.max_radiance)
-    diff, spec = prepass_signals(frame, s, params)
     state, ok = guard_history(state, frame, branch_free)
-    d_pack, s_pack = temporal(frame, s, diff, spec, state, params)
+    histories = None if state is None else reproject_histories(frame, s, state, params)
+    s = clamp_signal_fireflies(s, histories, params, ok)
+    diff, spec = prepass_signals(frame, s, params)
+    d_pack, s_pack = temporal(diff, spec, histories, params)
     if ok is not None:
         d_pack = select_history(ok, d_pack, fresh(diff))
         s_pack = None if s_pack is None else select_history(ok, s_pack, fresh(spec))
     return filter_and_remodulate(frame, s, d_pack, s_pack, params, None if state is None else state.factors, ok,
                                  (diff, spec), None if state is None else state.prev)
+
+
+def clamp_signal_fireflies(s: Signals, histories, params: RelaxParams, history_ok: Tensor | None) -> Signals:
+    """The firefly clamp (denoise/common/firefly.py) on both signals before the pre-pass spreads them: a sample
+    above ``firefly_ratio`` x its neighbourhood and its own history's mean + ``firefly_sigma`` std."""
+    def floor(pack: Tensor | None, confidence: Tensor | None) -> Tensor | None:
+        if pack is None:
+            return None
+        f = history_bound(moments(pack), confidence, params.firefly_sigma)
+        return f if history_ok is None else torch.where(history_ok, f, torch.zeros_like(f))
+
+    dh, dc, sh, sc = histories if histories is not None else (None, None, None, None)
+    hit = s.guide.hit
+    diffuse = clamp_fireflies(s.diffuse, hit, params.firefly_ratio, floor(dh, dc))
+    specular = None if s.specular is None else clamp_fireflies(s.specular, hit, params.firefly_ratio, floor(sh, sc))
+    return dataclasses.replace(s, diffuse=diffuse, specular=specular)
 
 
 def prepass_signals(frame: Frame, s: Signals, params: RelaxParams) -> tuple[Tensor, Tensor | None]:

@@ -148,26 +148,21 @@ def fresh(current: Tensor) -> Tensor:
     return pack(current, current, torch.cat([lum, lum * lum], 1), torch.ones_like(lum))
 
 
-def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None, state, params
-             ) -> tuple[Tensor, Tensor | None]:
-    """Accumulate both signals; returns their packed histories (B, 9, H, W) (specular None when absent)."""
-    if state is None:  # single frame / first frame: no temporal work
-        return fresh(diffuse), None if specular is None else fresh(specular)
+def reproject_histories(frame: Frame, s: Signals, state, params
+                        ) -> tuple[Tensor, Tensor, Tensor | None, Tensor | None]:
+    """The previous packed histories read at this frame's pixels: (diffuse (B, 9, H, W), its confidence
+    (B, 1, H, W), specular, its confidence); the specular pair None when this frame or the state has none."""
     dtype = s.compute_dtype
     cfg = ReprojectConfig(params.depth_tolerance, params.normal_tolerance, params.temperature, False,
                           params.fallback_3x3)
     motion = frame.motion if frame.motion is not None else torch.zeros_like(s.color[:, :2])
     coords = previous_coords(motion, frame.jitter, state.prev.jitter).to(dtype)
     at = None if params.history_at_sample else history_coords(motion).to(dtype)
-    packs = [loaded(state.diffuse.to(dtype))] + ([loaded(state.specular.to(dtype))] if specular is not None and
-                                                 state.specular is not None else [])
+    with_specular = s.specular is not None and state.specular is not None
+    packs = [loaded(state.diffuse.to(dtype))] + ([loaded(state.specular.to(dtype))] if with_specular else [])
     hist, conf = reproject(coords, s.guide, state.prev, torch.cat(packs, 1), cfg, at)
-    d = accumulate(diffuse, hist[:, :CHANNELS], conf, params.max_accumulated_frames_diffuse, params.fast_history_frames,
-                   params.moments_at_slow_rate)
-    if specular is None:
-        return d, None
-    if state.specular is None:
-        return d, fresh(specular)
+    if not with_specular:
+        return hist[:, :CHANNELS], conf, None, None
     sh, sc = hist[:, CHANNELS:2 * CHANNELS], conf
     if params.virtual_motion and frame.camera is not None and state.prev.camera is not None:
         vcoords = virtual_coords(s, frame, state.prev, s.specular_hitdist if s.specular_hitdist is not None
@@ -185,6 +180,20 @@ def temporal(frame: Frame, s: Signals, diffuse: Tensor, specular: Tensor | None,
         tot = wv + ws
         sh = (wv * vh + ws * sh) / tot.clamp_min(1e-6)
         sc = tot.clamp(0, 1)
-    sp = accumulate(specular, sh, sc, params.max_accumulated_frames_specular, params.fast_history_frames,
-                    params.moments_at_slow_rate)
-    return d, sp
+    return hist[:, :CHANNELS], conf, sh, sc
+
+
+def temporal(diffuse: Tensor, specular: Tensor | None, histories, params) -> tuple[Tensor, Tensor | None]:
+    """Accumulate both signals into their reprojected ``histories`` (:func:`reproject_histories`; None on a first
+    frame: no temporal work); returns the packed histories (B, 9, H, W) (specular None when absent)."""
+    if histories is None:
+        return fresh(diffuse), None if specular is None else fresh(specular)
+    dh, dc, sh, sc = histories
+    d = accumulate(diffuse, dh, dc, params.max_accumulated_frames_diffuse, params.fast_history_frames,
+                   params.moments_at_slow_rate)
+    if specular is None:
+        return d, None
+    if sh is None:
+        return d, fresh(specular)
+    return d, accumulate(specular, sh, sc, params.max_accumulated_frames_specular, params.fast_history_frames,
+                         params.moments_at_slow_rate)

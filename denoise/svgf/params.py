@@ -7,7 +7,8 @@ from dataclasses import dataclass
 from torch import Tensor
 
 from ..common.params import (ParamsBase, emission_minmax_box_setting, emission_sample_hold_setting,
-                             emission_surface_motion_setting, factors_at_output_setting, knob, setting)
+                             emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
+                             firefly_sigma_knob, knob, setting)
 from ..common.reproject import PrevGeometry
 from ..common.state import carried, nested, validity
 
@@ -35,6 +36,8 @@ class SVGFParams(ParamsBase):
     factor_box_sigma: Tensor = knob(1.0, 0.0, 15.0, "that history is clamped to mean +- this x std of the current 3x3 "
                                     "YCoCg factors (lower: less ghosting, more aliasing)",
                                     "this project: Falcor TAA colour box 1.0")
+    firefly_ratio: Tensor = firefly_ratio_knob()
+    firefly_sigma: Tensor = firefly_sigma_knob()
     symmetric_luminance_weight: bool = setting(True, "luminance weight uses the mean variance of centre and tap "
                                                "(energy-preserving) instead of the centre's",
                                                "this project (paper/Falcor: centre only, set false)")

@@ -8,6 +8,7 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 
 from ..common.color import lerp, luminance
+from ..common.firefly import clamp_fireflies, history_bound
 from ..common.modulation import Demodulated
 from ..common.precision import decode_moments
 from ..common.reproject import ReprojectConfig, history_coords, previous_coords, reproject
@@ -44,7 +45,10 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
                         history_ok: Tensor | None = None) -> tuple[Tensor, Tensor, Tensor, Tensor | None, Tensor]:
     """Exponential moving average of illumination and moments with SVGF's history-length schedule.
 
-    h = min(max_history, h_prev + 1), 1 after a reset; alpha = max(alpha_min, 1 / h) for colour (alpha_min 0.05)
+    The new sample first passes the firefly clamp (denoise/common/firefly.py): its luminance at most
+    ``firefly_ratio`` x its neighbourhood's third brightest, or its reprojected history's mean + ``firefly_sigma``
+    std where that is higher. h = min(max_history, h_prev + 1), 1 after a reset; alpha = max(alpha_min, 1 / h) for
+    colour (alpha_min 0.05)
     and moments (0.2) (Falcor). ``antilag_prev`` (A-SVGF's lambda in [0, 1], (B, 1, H, W) on the *previous*
     frame's pixel grid, where the gradients were shaded) is reprojected with the history; it shrinks the history
     to h_prev (1 - lambda)^10 and raises alpha to (1 - lambda) alpha + lambda (Q2RTX asvgf_temporal).
@@ -53,14 +57,21 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     lambda at this frame's pixels (B, 1, H, W) or None, reprojection confidence (B, 1, H, W): 0 on the first
     frame). ``history_ok`` (B, 1, 1, 1) bool, the branch-free form: the first frame's values where it is False.
     """
-    cur_m = sample_moments(demod.illumination)
+    hit = demod.guide.hit
     one = torch.ones_like(demod.illumination[:, :1])
-    if state is None:  # first frame: no temporal work at all
-        return demod.illumination, cur_m, one, None, torch.zeros_like(one)
+    if state is None:  # first frame: no temporal work at all (the firefly clamp on the neighbourhood alone)
+        sample = clamp_fireflies(demod.illumination, hit, params.firefly_ratio)
+        return sample, sample_moments(sample), one, None, torch.zeros_like(one)
     hist, conf = reproject_history(frame, demod, state, params, antilag_prev)
     # the packed history of reproject_history: illumination 3, moments 2, history length 1[, lambda 1]
     prev_illum, prev_moments, prev_h, prev_antilag = hist.split([3, 2, 1, 1], 1) if antilag_prev is not None else (
         *hist.split([3, 2, 1], 1), None)
+    # the firefly clamp before anything enters the history: a sample above its neighbourhood and its own past
+    floor = history_bound(prev_moments, conf, params.firefly_sigma)
+    if history_ok is not None:
+        floor = torch.where(history_ok, floor, torch.zeros_like(floor))  # then the first frame's clamp exactly
+    sample = clamp_fireflies(demod.illumination, hit, params.firefly_ratio, floor)
+    cur_m = sample_moments(sample)
     h_prev = prev_h.clamp_min(0)
     antilag = None
     if antilag_prev is not None:
@@ -73,10 +84,10 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
         a_c = lerp(a_c, one, antilag)
         a_m = lerp(a_m, one, antilag)
     # where conf = 0, h = 1 and alpha = 1: the history (zeroed by reproject) is not mixed in at all
-    illum = lerp(prev_illum, demod.illumination, a_c)
+    illum = lerp(prev_illum, sample, a_c)
     moments = lerp(prev_moments, cur_m, a_m)
     if history_ok is not None:
         ok = history_ok
-        illum, moments = select_history(ok, illum, demod.illumination), select_history(ok, moments, cur_m)
+        illum, moments = select_history(ok, illum, sample), select_history(ok, moments, cur_m)
         h, conf = select_history(ok, h, one), select_history(ok, conf, torch.zeros_like(conf))
     return illum, moments, h, antilag, conf

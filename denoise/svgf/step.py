@@ -45,7 +45,7 @@ def step(frame: Frame, state: SVGFState | None, params: SVGFParams, branch_free:
     if not branch_free:
         check_frame(frame, "svgf.step", "depth", "normal")
     demod = demodulate(frame, params.max_radiance, params.albedo_eps, need_position=frame.camera is not None,
-                   specular_in_albedo=params.specular_in_albedo)
+                       specular_in_albedo=params.specular_in_albedo)
     state, ok = guard_history(state, frame, branch_free)
     illum, moments, h, _, conf = temporal_accumulate(frame, demod, state, params, history_ok=ok)
     illum, variance = estimate_variance(illum, moments, h, demod.guide, params, branch_free=branch_free)

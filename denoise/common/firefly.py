@@ -1,0 +1,66 @@
+"""Firefly clamp on the input, before anything reaches a history: every classical method runs it in its
+demodulation (SVGF, A-SVGF, the cross-bilateral through :func:`..modulation.demodulate`, ReLAX per signal).
+
+A 1-spp sample that found a small bright light carries far more energy than its neighbourhood can explain. A
+temporal filter puts it into its history and its moments (the variance then opens the luminance weights around
+it), and the a-trous levels spread it over their whole footprint: 20 samples of 1e6 changed 80-90 % of a 64x64
+frame. The clamp keeps it local: a pixel's luminance is limited to ``ratio`` x the third brightest of its 24
+neighbours (5x5, surfaces only, the centre excluded), the colour scaled down with it. Not the brightest, and not
+the 3x3: with NRD's form (the 3x3 maximum) two adjacent fireflies kept each other (ReLAX: 30 % of a frame
+changed), and the third of 24 follows the upper tail of the 1-spp samples more closely than the second of 8
+(bilateral on val 1x: +0.26 dB against -0.5 dB at the same test margin). NRD's RELAX_AntiFirefly also runs after
+the temporal pass, on the accumulated signal, where the firefly already sits in the history.
+
+The temporal filters raise the bound to their reprojected history's mean + ``firefly_sigma`` std where that is
+higher (:func:`history_bound`): a sample the pixel's own past makes plausible is kept, which is most of what the
+clamp would otherwise cost them (docs/DENOISERS.md "Firefly clamp"). Both bounds are products and maxima of tensor
+knobs, so tuning reaches them; ``ratio`` 1e6 is off in practice.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import Tensor
+
+from .color import luminance
+from .taps import Padded
+
+
+RADIUS = 2  # the 5x5 neighbourhood
+RANK = 3  # its third brightest: two more fireflies nearby do not keep a third (20 per 64x64 frame: 0.3 per 5x5)
+
+
+def neighbour_bound(lum: Tensor) -> Tensor:
+    """The ``RANK``-th largest of the 24 neighbours (5x5, the centre excluded) of each pixel of ``lum``
+    (B, 1, H, W) (zeros outside the image)."""
+    p = Padded(lum, RADIUS)
+    taps = torch.cat([p.tap(i, j) for j in range(-RADIUS, RADIUS + 1) for i in range(-RADIUS, RADIUS + 1)
+                      if i or j], 1)
+    return taps.topk(RANK, dim=1).values[:, RANK - 1:RANK]
+
+
+def history_bound(moments: Tensor, confidence: Tensor, sigma_scale: Tensor | float) -> Tensor:
+    """mean + ``sigma_scale`` x std of the reprojected luminance moments (B, 2, H, W) = (L, L^2) where the history
+    is valid (``confidence`` > 0), else 0: how bright this pixel's own past says a sample may be."""
+    mean = moments[:, :1].clamp_min(0)
+    std = (moments[:, 1:2] - mean * mean).clamp_min(0).add(1e-12).sqrt()
+    return torch.where(confidence > 0, mean + sigma_scale * std, torch.zeros_like(mean))
+
+
+def clamp_fireflies(signal: Tensor, hit: Tensor, ratio: Tensor | float, floor: Tensor | None = None) -> Tensor:
+    """``signal`` (B, 3, H, W), radiance >= 0, with each surface pixel's luminance limited to ``ratio`` x the
+    third brightest of its 24 surface neighbours (module docstring), or to ``floor`` (B, 1, H, W) where that is
+    higher (a temporal filter's :func:`history_bound`: a sample its own history makes plausible is kept, so
+    a small light's sparse bright samples still converge). Background (``hit`` 0) is left as it is.
+
+    >>> x = torch.ones(1, 3, 7, 7); x[..., 3, 3] = 1e6
+    >>> float(clamp_fireflies(x, torch.ones(1, 1, 7, 7), 4.0)[0, 0, 3, 3])
+    4.0
+    """
+    lum = luminance(signal) * hit
+    # a tensor knob is cast, not wrapped: torch.as_tensor would be a constant in a traced (ONNX) graph
+    bound = (ratio.to(signal.dtype) if isinstance(ratio, Tensor) else ratio) * neighbour_bound(lum)
+    if floor is not None:
+        bound = torch.maximum(bound, floor.to(bound.dtype))
+    scale = torch.where((lum > bound) & (hit > 0), bound / lum.clamp_min(1e-30), torch.ones_like(lum))
+    return signal * scale
