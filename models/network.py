@@ -6,12 +6,12 @@
                   -> U-Net (3 levels, size multiple 4) -> head
     head (kpn):   softmax weights over candidates {warped history, splat, bilinear input, U-Net's own colour}
     head (direct): the U-Net's colour
-    ceiling:      at most the brightest log illumination of the input and the history (black in, black out)
+    ceiling:      at most 64 x the brightest illumination of the input and the history (black in, black out)
     output:       expm1(log illumination) * upsampled albedo + upsampled emission
 
 All recurrent state is explicit (:class:`RecurrentState`): the previous log illumination at output size and the
 hidden tensor. Frame 0 (``state=None``) starts from the upsampled current frame, and so does every pixel whose
-history is off screen (a camera cut: a whole frame of them is frame 0 exactly).
+history is far off screen (a camera cut: a whole frame of them is frame 0 exactly).
 """
 
 from __future__ import annotations
@@ -27,9 +27,20 @@ from rtdenoise.frame import Frame
 from .blocks import ConvReLU, concat, conv, pool, upsample
 from .config import ModelConfig
 from .encoding import demodulation_albedo, emission_of, feature_channels, gbuffer_features, illumination, log_decode
-from .warp import finite_motion, jitter_splat, motion_at_output, upsample_to, warp_previous_output
+from .warp import finite_motion, jitter_splat, motion_at_output, output_grid, upsample_to, warp_previous_output
 
 SIZE_MULTIPLE = 4  # two 2x poolings at output size
+HISTORY_MARGIN = 8.0  # output px: a history read farther off screen than this is absent (a camera cut)
+CEILING = 64.0  # the output is at most this x the brightest input / history (a black frame stays black)
+
+
+def near_screen(motion_out: Tensor, scale: float, out_size: tuple[int, int]) -> Tensor:
+    """(B, 1, Ho, Wo) 1 where output pixel + motion (output px) lies within ``HISTORY_MARGIN`` of the screen."""
+    wo, ho = out_size
+    src = output_grid(out_size, motion_out) + motion_out * scale
+    x, y = src[:, 0:1], src[:, 1:2]
+    m = HISTORY_MARGIN
+    return ((x >= -m) & (x <= wo + m) & (y >= -m) & (y <= ho + m)).to(motion_out.dtype)
 
 
 @dataclass
@@ -105,12 +116,13 @@ class RecurrentDenoiser(nn.Module):
             motion = frame.motion if frame.motion is not None else frame.color.new_zeros(frame.color.shape[0], 2, h, w)
             m_out = motion_at_output(finite_motion(motion), jitter, cfg.scale, out_size)
             warped, onscreen = warp_previous_output(concat(state.illum, state.hidden), m_out, cfg.scale)
-            # a pixel whose history is off screen (a camera cut, NaN motion) has none, as on frame 0: the
-            # current frame takes the history's place, so a whole frame of it is the first frame exactly
-            v = state.valid.to(illum.dtype) * onscreen
+            # a pixel whose history lies more than HISTORY_MARGIN px off screen (a camera cut, NaN motion) has
+            # none, as on frame 0: the current frame takes the history's place, so a whole frame of them is the
+            # first frame exactly; nearer the border the border-clamped history stays, as the network was trained
+            v = state.valid.to(illum.dtype) * near_screen(m_out, cfg.scale, out_size)
             hist = v * warped[:, :3] + (1 - v) * bilinear
             hidden = v * warped[:, 3:]
-            parts += [hist, v, hidden]
+            parts += [hist, v * onscreen, hidden]
             candidates.insert(0, hist)
 
         x = concat(*parts)
@@ -133,10 +145,10 @@ class RecurrentDenoiser(nn.Module):
         else:
             out_illum = y[:, :3] + bilinear  # residual over the bilinear input
             new_hidden = y[:, 3:]
-        # log domain: keeps expm1 finite in fp16; and no brighter than the brightest input or history it was made
+        # log domain: keeps expm1 finite in fp16; and at most CEILING x the brightest input or history it was made
         # from, so the U-Net's own colour cannot light a black frame
-        ceiling = torch.stack([c.amax((1, 2, 3), keepdim=True) for c in candidates]).amax(0)
-        out_illum = torch.minimum(out_illum.clamp(0.0, 11.0), ceiling)
+        brightest = torch.stack([c.amax((1, 2, 3), keepdim=True) for c in candidates]).amax(0)
+        out_illum = torch.minimum(out_illum.clamp(0.0, 11.0), torch.log1p(CEILING * torch.expm1(brightest)))
 
         albedo = upsample_to(demodulation_albedo(frame, spec), out_size)
         emission = upsample_to(emission_of(frame), out_size)
