@@ -69,7 +69,7 @@ def step(frame: Frame, state: State | None, params: Params) -> tuple[Tensor, Sta
     """Denoise ``frame`` (needs color, depth, normal; albedo/emission when present) -> ((B, 3, H_out, W_out), State)."""
     check_frame(frame, "bilateral.step", "depth", "normal")
     demod = demodulate(frame, params.max_radiance, params.albedo_eps, specular_in_albedo=params.specular_in_albedo,
-                       firefly_ratio=params.firefly_ratio)
+                       firefly_ratio=params.firefly_ratio * samples_per_pixel(frame))
     g = demod.guide
     # log depth: |log z_p - log z_q| ~ the relative depth difference, scale-free along the view axis
     logz = torch.log(g.depth.clamp_min(1e-6)) * g.hit

@@ -31,6 +31,7 @@ from rtdenoise.sequence import Sequence
 pytestmark = pytest.mark.usefixtures("one_thread")
 TEMPORAL = ("svgf", "asvgf", "relax")
 PREVIOUS_FORM = {"emission_minmax_box": False, "emission_surface_motion": 1e9}
+NO_FIREFLY_CLAMP = {"firefly_ratio": 1e6, "firefly_sigma": 1e6}
 
 
 @pytest.fixture(scope="module")
@@ -45,8 +46,12 @@ def energy(method, seq, overrides=None):
 
 @pytest.mark.parametrize("method", TEMPORAL)
 def test_temporal_filters_keep_the_energy_of_a_glass_scene_with_a_small_emitter(method, glass):
-    """The previous form (``emission_minmax_box`` false, ``emission_surface_motion`` 1e9) measured 0.85-0.87."""
-    e, prev = energy(method, glass), energy(method, glass, PREVIOUS_FORM)
+    """The previous form (``emission_minmax_box`` false, ``emission_surface_motion`` 1e9) measured 0.85-0.87.
+
+    Measured with the firefly clamp off: this is the emission history's energy. The clamp clips the glass's rare
+    bright 1-spp samples by design, 1-2 % more here (SVGF 0.961, A-SVGF 0.959, ReLAX 0.943; docs/DENOISERS.md
+    "Firefly clamp")."""
+    e, prev = energy(method, glass, NO_FIREFLY_CLAMP), energy(method, glass, {**PREVIOUS_FORM, **NO_FIREFLY_CLAMP})
     # ReLAX: 0.96 here (0.85 before); what it still loses is not the remodulation's (docs/DENOISERS.md)
     lo = 0.95 if method == "relax" else 0.97
     assert lo <= e <= 1.03 and e > prev + 0.05, f"{method}: energy {e:.3f}, previous form {prev:.3f}"

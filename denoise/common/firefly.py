@@ -11,6 +11,7 @@ changed), and the third of 24 follows the upper tail of the 1-spp samples more c
 (bilateral on val 1x: +0.26 dB against -0.5 dB at the same test margin). NRD's RELAX_AntiFirefly also runs after
 the temporal pass, on the accumulated signal, where the firefly already sits in the history.
 
+The callers scale ``ratio`` by the declared samples per pixel: a converged render's sharp highlights are detail.
 The temporal filters raise the bound to their reprojected history's mean + ``firefly_sigma`` std where that is
 higher (:func:`history_bound`): a sample the pixel's own past makes plausible is kept, which is most of what the
 clamp would otherwise cost them (docs/DENOISERS.md "Firefly clamp"). Both bounds are products and maxima of tensor

@@ -67,8 +67,9 @@ FIREFLY_SIGMA = 5.0
 
 def firefly_ratio_knob(default: float = FIREFLY_RATIO_TEMPORAL):
     """The input firefly clamp every classical method runs before its history (denoise/common/firefly.py)."""
-    return knob(default, 1.0, 1e6, "firefly clamp: a surface pixel's input luminance is limited to this x the third "
-                "brightest of its 24 neighbours (5x5), before any history or blur (1e6: off)",
+    return knob(default, 1.0, 1e6, "firefly clamp: a surface pixel's input luminance is limited to this x the declared "
+                "samples per pixel x the third brightest of its 24 neighbours (5x5), before any history or blur "
+                "(1e6: off)",
                 "this project (docs/DENOISERS.md 'Firefly clamp')")
 
 

@@ -14,6 +14,7 @@ from rtdenoise.frame import Frame
 from ..common.precision import storer
 from ..common.checks import check_frame
 from ..common.firefly import clamp_fireflies, history_bound
+from ..common.inputs import samples_per_pixel
 from ..common.modulation import remodulate
 from ..common.reproject import PrevGeometry, guard_history
 from ..common.state import select_history
@@ -65,7 +66,7 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
     s = demodulate_signals(frame, params.max_radiance)
     state, ok = guard_history(state, frame, branch_free)
     histories = None if state is None else reproject_histories(frame, s, state, params)
-    s = clamp_signal_fireflies(s, histories, params, ok)
+    s = clamp_signal_fireflies(s, histories, params, ok, samples_per_pixel(frame))
     diff, spec = prepass_signals(frame, s, params)
     d_pack, s_pack = temporal(diff, spec, histories, params)
     if ok is not None:
@@ -75,9 +76,11 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
                                  (diff, spec), None if state is None else state.prev)
 
 
-def clamp_signal_fireflies(s: Signals, histories, params: RelaxParams, history_ok: Tensor | None) -> Signals:
+def clamp_signal_fireflies(s: Signals, histories, params: RelaxParams, history_ok: Tensor | None,
+                           spp: float = 1.0) -> Signals:
     """The firefly clamp (denoise/common/firefly.py) on both signals before the pre-pass spreads them: a sample
-    above ``firefly_ratio`` x its neighbourhood and its own history's mean + ``firefly_sigma`` std."""
+    above ``firefly_ratio`` x ``spp`` (the declared samples per pixel) x its neighbourhood and its own history's
+    mean + ``firefly_sigma`` std."""
     def floor(pack: Tensor | None, confidence: Tensor | None) -> Tensor | None:
         if pack is None:
             return None
@@ -85,9 +88,9 @@ def clamp_signal_fireflies(s: Signals, histories, params: RelaxParams, history_o
         return f if history_ok is None else torch.where(history_ok, f, torch.zeros_like(f))
 
     dh, dc, sh, sc = histories if histories is not None else (None, None, None, None)
-    hit = s.guide.hit
-    diffuse = clamp_fireflies(s.diffuse, hit, params.firefly_ratio, floor(dh, dc))
-    specular = None if s.specular is None else clamp_fireflies(s.specular, hit, params.firefly_ratio, floor(sh, sc))
+    hit, ratio = s.guide.hit, params.firefly_ratio * spp
+    diffuse = clamp_fireflies(s.diffuse, hit, ratio, floor(dh, dc))
+    specular = None if s.specular is None else clamp_fireflies(s.specular, hit, ratio, floor(sh, sc))
     return dataclasses.replace(s, diffuse=diffuse, specular=specular)
 
 

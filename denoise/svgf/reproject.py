@@ -9,6 +9,7 @@ from rtdenoise.frame import Frame
 
 from ..common.color import lerp, luminance
 from ..common.firefly import clamp_fireflies, history_bound
+from ..common.inputs import samples_per_pixel
 from ..common.modulation import Demodulated
 from ..common.precision import decode_moments
 from ..common.reproject import ReprojectConfig, history_coords, previous_coords, reproject
@@ -46,7 +47,7 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     """Exponential moving average of illumination and moments with SVGF's history-length schedule.
 
     The new sample first passes the firefly clamp (denoise/common/firefly.py): its luminance at most
-    ``firefly_ratio`` x its neighbourhood's third brightest, or its reprojected history's mean + ``firefly_sigma``
+    ``firefly_ratio`` x the declared spp x its neighbourhood's third brightest, or its reprojected history's mean + ``firefly_sigma``
     std where that is higher. h = min(max_history, h_prev + 1), 1 after a reset; alpha = max(alpha_min, 1 / h) for
     colour (alpha_min 0.05)
     and moments (0.2) (Falcor). ``antilag_prev`` (A-SVGF's lambda in [0, 1], (B, 1, H, W) on the *previous*
@@ -59,8 +60,9 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     """
     hit = demod.guide.hit
     one = torch.ones_like(demod.illumination[:, :1])
+    ratio = params.firefly_ratio * samples_per_pixel(frame)  # a converged render's detail is not a firefly
     if state is None:  # first frame: no temporal work at all (the firefly clamp on the neighbourhood alone)
-        sample = clamp_fireflies(demod.illumination, hit, params.firefly_ratio)
+        sample = clamp_fireflies(demod.illumination, hit, ratio)
         return sample, sample_moments(sample), one, None, torch.zeros_like(one)
     hist, conf = reproject_history(frame, demod, state, params, antilag_prev)
     # the packed history of reproject_history: illumination 3, moments 2, history length 1[, lambda 1]
@@ -70,7 +72,7 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     floor = history_bound(prev_moments, conf, params.firefly_sigma)
     if history_ok is not None:
         floor = torch.where(history_ok, floor, torch.zeros_like(floor))  # then the first frame's clamp exactly
-    sample = clamp_fireflies(demod.illumination, hit, params.firefly_ratio, floor)
+    sample = clamp_fireflies(demod.illumination, hit, ratio, floor)
     cur_m = sample_moments(sample)
     h_prev = prev_h.clamp_min(0)
     antilag = None
