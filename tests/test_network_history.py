@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import torch
 
-from rtdenoise.models.infer import load_model, model_channels
+from rtdenoise.models.infer import load_model, model_channels, optional_channels
 from rtdenoise.sequence import Sequence
 
 CKPT = Path(__file__).resolve().parents[1] / "models" / "checkpoints"
@@ -27,7 +27,7 @@ pytestmark = pytest.mark.usefixtures("one_thread")
 
 def frames_of(model, seq_name: str):
     seq = Sequence(CONFORMANCE / seq_name)
-    names = [c for c in model_channels(model.cfg) if seq.has(c)]
+    names = [c for c in model_channels(model.cfg) + optional_channels(model.cfg) if seq.has(c)]
     return [seq.frame(i, channels=names) for i in range(len(seq))], seq.meta.output_size
 
 
@@ -38,8 +38,8 @@ def camera_cut(frames):
 
 
 def blacked(frames):
-    return [dataclasses.replace(f, color=torch.zeros_like(f.color), emission=torch.zeros_like(f.emission))
-            for f in frames]
+    return [dataclasses.replace(f, color=torch.zeros_like(f.color), emission=torch.zeros_like(f.emission),
+                                reshade=None if f.reshade is None else torch.zeros_like(f.reshade)) for f in frames]
 
 
 def torch_outputs(model, frames, size):
