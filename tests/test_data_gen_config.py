@@ -53,12 +53,18 @@ def test_input_size_is_output_size_over_scale_rounded(scale, expected):
 
 def test_every_shipped_config_loads():
     from rtdenoise.data_gen.config import load_config
+    from rtdenoise.errors import ConfigError
 
     paths = sorted((REPO / "configs" / "data").glob("*.yaml"))
     assert {p.stem for p in paths} >= {"smoke", "train", "val", "diffuse_box", "glossy_gallery", "mirror_glass",
                                        "small_lights", "disocclusion", "light_switch"}
     for p in paths:
-        for s in load_config(p).sequences:
+        try:
+            cfg = load_config(p)
+        except ConfigError as e:  # a real-scene config without its scene files (data, docs/DATA.md): named
+            assert "no such file" in str(e) and "data/scenes/" in str(e), e
+            continue
+        for s in cfg.sequences:
             if s.family == "xml" and not (REPO / s.scene_file).is_file():
                 continue  # a real scene (docs/DATA.md): data, not in the repository; its config entry parsed above
             s.job()  # builds the scene: family params are checked here
