@@ -202,9 +202,18 @@ def test_random_v2_draws_every_ingredient_over_many_seeds():
 
 
 def _configs():
+    """Every shipped data config's sequences; a real-scene config whose scene files (data, docs/DATA.md) are not
+    here is refused naming them and left out."""
     from rtdenoise.data_gen.config import load_config
+    from rtdenoise.errors import ConfigError
 
-    return {p.stem: load_config(p).sequences for p in sorted((REPO / "configs" / "data").glob("*.yaml"))}
+    out = {}
+    for p in sorted((REPO / "configs" / "data").glob("*.yaml")):
+        try:
+            out[p.stem] = load_config(p).sequences
+        except ConfigError as e:
+            assert "no such file" in str(e) and "data/scenes/" in str(e), e
+    return out
 
 
 def test_test_split_is_held_out_from_every_other_config():

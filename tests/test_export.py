@@ -102,6 +102,7 @@ def test_committed_onnx_files_match_their_checkpoints_over_8_frames_at_two_resol
     meta = {p.key: p.value for p in onnx.load(str(ckpt / f"{name}.onnx")).metadata_props}
     assert float(meta["scale"]) == scale
     for size in [(32, 32), (48, 24)]:
-        seq = render_sequence("smoke", frames=8, output_size=size, scale=scale)
+        # the affinity graphs read reshade (A-SVGF's temporal gradients)
+        seq = render_sequence("smoke", frames=8, output_size=size, scale=scale, reshade=name.startswith("affinity"))
         errs = _parity(model, ckpt / f"{name}.onnx", seq)
         assert len(errs) == 8 and max(errs) <= 1e-4, (name, size, errs)
