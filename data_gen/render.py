@@ -23,6 +23,7 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 
+from rtdenoise.atomic import pid_alive
 from rtdenoise.camera import halton_jitter
 from rtdenoise.exr import read_exr
 from rtdenoise.sequence import FORMAT_NAME, FORMAT_VERSION, SequenceMeta, SequenceWriter, frame_name, write_json_atomic
@@ -223,16 +224,6 @@ def frame_done(writer: SequenceWriter, st: RenderSettings, t: int) -> bool:
 _TEMP = re.compile(r"^(\d{4}\.exr|sequence\.json)\.tmp(\d+)")
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def clean_stale_temp_files(folder: Path, frames: Iterable[int]) -> int:
     """Remove what a killed writer left: temp files of ``frames`` (this shard's) and any temp file whose writing
     process is gone. Other shards may be writing their own temp files right now, so not every temp file goes
@@ -240,7 +231,7 @@ def clean_stale_temp_files(folder: Path, frames: Iterable[int]) -> int:
     mine, n = {f"{t:04d}.exr" for t in frames}, 0
     for p in [*folder.glob("*.tmp*"), *folder.glob("input/*.tmp*"), *folder.glob("reference/*.tmp*")]:
         m = _TEMP.match(p.name)
-        if m and (m.group(1) in mine or not _alive(int(m.group(2)))):
+        if m and (m.group(1) in mine or not pid_alive(int(m.group(2)))):
             p.unlink(missing_ok=True)
             n += 1
     return n

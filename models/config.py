@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import ClassVar, Literal
 
 from pydantic import Field
 
@@ -81,22 +81,11 @@ class AffinityConfig(Strict):
     max_radiance: float = Field(65504.0, gt=1.0, description="input radiance ceiling (fireflies, +Inf)")
 
     # the per-surface emission read (denoise/common/modulation.py surface_read) tests the taps as the network's
-    # reprojection does: ReprojectConfig's defaults, fixed
-    @property
-    def depth_tolerance(self) -> float:
-        return ReprojectConfig.depth_tolerance
-
-    @property
-    def normal_tolerance(self) -> float:
-        return ReprojectConfig.normal_tolerance
-
-    @property
-    def temperature(self) -> float:
-        return ReprojectConfig.temperature
-
-    @property
-    def fallback_3x3(self) -> bool:
-        return ReprojectConfig.fallback_3x3
+    # reprojection does: ReprojectConfig's defaults, fixed (class constants, not config fields)
+    depth_tolerance: ClassVar[float] = ReprojectConfig.depth_tolerance
+    normal_tolerance: ClassVar[float] = ReprojectConfig.normal_tolerance
+    temperature: ClassVar[float] = ReprojectConfig.temperature
+    fallback_3x3: ClassVar[bool] = ReprojectConfig.fallback_3x3
 
 
 def model_config_of(blob: dict) -> ModelConfig | AffinityConfig:

@@ -152,28 +152,14 @@ def test_background_only_frame_is_passed_through(method, room):
     assert max(float((o - f.color).abs().max()) for o, f in zip(outs, frames)) < 1e-6
 
 
+@pytest.mark.parametrize("motion", [1e4, float("nan")], ids=["offscreen", "nan"])
 @pytest.mark.parametrize("method", METHODS)
-def test_offscreen_motion_means_no_history(method, room):
-    """Motion pointing 1e4 px off screen: each frame is as if it were the first (history length 1).
-
-    ReLAX's specular virtual motion is derived from the cameras, not the motion vectors, so it is off here."""
-    frames = [dataclasses.replace(f, motion=torch.full_like(f.motion, 1e4)) for f in window(room)]
-    params = None
-    if method == "relax":
-        from rtdenoise.denoise.relax import Params
-        params = Params(virtual_motion=False)
-    outs, state = run(method, frames, params)
-    assert all_finite(outs, state)
-    alone, _ = run(method, frames[-1:], params)
-    assert float((outs[-1] - alone[-1]).abs().max()) < 1e-5
-
-
-@pytest.mark.parametrize("method", METHODS)
-def test_nan_motion_means_no_history(method, room):
-    """Motion vectors NaN on every frame (a file ``validate`` would refuse): the filters treat them as unknown, so
-    each frame is as if it were the first, exactly as with off-screen motion (never the history of the pixel the
-    sample sits on, which a NaN read as 0 motion gave the supersampled factors)."""
-    frames = [dataclasses.replace(f, motion=torch.full_like(f.motion, float("nan"))) for f in window(room)]
+def test_offscreen_or_nan_motion_means_no_history(method, motion, room):
+    """Motion 1e4 px off screen, or NaN on every frame (a file ``validate`` would refuse; the filters treat it as
+    unknown, never as 0 motion reading the history of the pixel the sample sits on): each frame is as if it were
+    the first (history length 1). ReLAX's specular virtual motion is derived from the cameras, not the motion
+    vectors, so it is off here."""
+    frames = [dataclasses.replace(f, motion=torch.full_like(f.motion, motion)) for f in window(room)]
     params = None
     if method == "relax":
         from rtdenoise.denoise.relax import Params
