@@ -158,7 +158,10 @@ def test_tune_killed_and_resumed_writes_the_params_of_an_uninterrupted_run(tmp_p
         "optim": {"steps": 4, "lr": 0.1},
         "run": {"checkpoint_every": 2, "log_every": 1, "tensorboard": False, "threads": 1}}))
     clean, out = tmp_path / "clean", tmp_path / "killed"
-    work_s = run("tune", cfg, "--out", clean, started=lambda: (clean / "config.yaml").exists())
+    run("tune", cfg, "--out", clean, started=lambda: (clean / "config.yaml").exists())
+    # the kill lands while the steps run: within 0.8 of the clean run's time from config.yaml to params.yaml (its
+    # last write; the process exit after it can take as long again)
+    work_s = (clean / "params.yaml").stat().st_mtime - (clean / "config.yaml").stat().st_mtime
     assert kill_during(["tune", cfg, "--out", out], lambda: (out / "config.yaml").exists(), 0.8 * work_s, seed=4)
     assert not (out / "params.yaml").exists()
     run("tune", cfg, "--out", out, "--resume")
