@@ -357,7 +357,7 @@ def render_jobs(jobs: list[SequenceJob], out: Path, shard: tuple[int, int] = (0,
             w.write_reference(t, reference)
         w.write_input(t, channels)
         if all(frame_done(w, j.settings, k) for k in range(j.settings.frames)):
-            w.write_meta(sequence_meta(j, out / j.name))  # usable now, while the other sequences render
+            w.write_meta(sequence_meta(j, out / j.name))  # usable while the other sequences render
     complete = 0
     for j in jobs:
         if all(frame_done(writers[j.name], j.settings, t) for t in range(j.settings.frames)):
