@@ -58,10 +58,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
+    from rtdenoise import interrupt
     from rtdenoise.errors import USER_ERRORS
 
+    interrupt.install()
     try:
-        return int(modules[args.command].run(args) or 0)
+        rc = int(modules[args.command].run(args) or 0)
+        # a Ctrl-C that a native call consumed (interrupt.py) still ends as one
+        return _report_interrupt(args.command) if interrupt.requested() and not args.debug else rc
     except USER_ERRORS as e:
         if args.debug:
             raise
@@ -73,7 +77,7 @@ def main(argv: list[str] | None = None) -> int:
             raise
         return _report_interrupt(args.command)
     except Exception as e:
-        if args.debug or not _interrupted(e):
+        if args.debug or not (_interrupted(e) or interrupt.requested()):
             raise
         return _report_interrupt(args.command)
 

@@ -23,6 +23,7 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 
+from rtdenoise import interrupt
 from rtdenoise.atomic import pid_alive
 from rtdenoise.camera import halton_jitter
 from rtdenoise.exr import read_exr
@@ -344,6 +345,7 @@ def render_jobs(jobs: list[SequenceJob], out: Path, shard: tuple[int, int] = (0,
     keys = {j.name: reference_key(j) for j in jobs}
     bar = tqdm(todo, unit="frame", disable=not progress, desc=f"render shard {i}/{n}", dynamic_ncols=True)
     for j, t in bar:
+        interrupt.check()  # a Ctrl-C that Dr.Jit consumed inside the last frame's kernels stops here
         bar.set_postfix_str(f"{j.name}:{t:04d}")
         donor = None
         if j.settings.reference_spp > 0 and keys[j.name] is not None:

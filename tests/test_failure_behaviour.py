@@ -323,3 +323,25 @@ def test_validate_flags_frames_beyond_the_listed_count(room_copy):
     shutil.copyfile(room_copy / "input" / "0003.exr", room_copy / "input" / "0004.exr")
     rep = validate_sequence(room_copy, check_references=False)
     assert not rep.ok and any("1 files beyond the 4 frames" in p and "0004.exr" in p for p in rep.problems)
+
+
+def test_a_ctrl_c_that_a_native_call_swallowed_still_stops_the_next_work_item():
+    """Dr.Jit may consume the KeyboardInterrupt of a SIGINT inside a kernel launch: the recorded signal
+    (rtdenoise/interrupt.py) still stops the render loop at its next frame, and the CLI exits 130."""
+    from rtdenoise import interrupt
+
+    previous = signal.getsignal(signal.SIGINT)
+    try:
+        interrupt.install()
+        interrupt.check()  # nothing recorded yet: no raise
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.1)  # the handler runs at the next bytecode of the main thread
+        except KeyboardInterrupt:
+            pass  # what a library that swallows it does
+        assert interrupt.requested()
+        with pytest.raises(KeyboardInterrupt):
+            interrupt.check()
+    finally:
+        interrupt._requested = False
+        signal.signal(signal.SIGINT, previous)

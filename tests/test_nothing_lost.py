@@ -10,6 +10,7 @@ Inputs are the smallest real ones: the bundled conformance room (4 frames, 64x64
 from __future__ import annotations
 
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -56,6 +57,21 @@ def kill_during(args, started, window_s: float, seed: int) -> bool:
     p.send_signal(signal.SIGKILL)
     p.wait()
     return p.returncode == -signal.SIGKILL
+
+
+def kill_before_done(args, started, final: Path, work_s: float, seed: int, attempts: int = 4) -> None:
+    """:func:`kill_during` within the first 0.8 ``work_s`` (the uninterrupted run's seconds from ``started`` to its
+    end) until a kill lands before ``final`` appears: a loaded machine may finish sooner than the clean run did,
+    and a kill after the rename tests nothing. Each try halves the window; a finished try's output is removed."""
+    window = 0.8 * work_s
+    for i in range(attempts):
+        if kill_during(args, started, window, seed + 100 * i) and not final.exists():
+            return
+        if final.is_dir():
+            shutil.rmtree(final)
+        final.unlink(missing_ok=True)
+        window /= 2
+    pytest.fail(f"{attempts} kills of {' '.join(map(str, args))} all came after {final.name} appeared")
 
 
 def exr_contents(path: Path) -> dict:
@@ -108,11 +124,11 @@ def test_render_killed_and_rerun_equals_an_uninterrupted_render(tmp_path):
 # ------------------------------------------------------------------------------------------------ denoise
 def test_denoise_killed_and_rerun_equals_an_uninterrupted_denoise(tmp_path, conformance_dir):
     seq = conformance_dir / "room_x1"
-    run("denoise", seq, "--method", "bilateral", "--out", tmp_path / "clean")
+    work_s = run("denoise", seq, "--method", "bilateral", "--out", tmp_path / "clean",
+                 started=lambda: (tmp_path / "clean.partial" / "0000.exr").exists())
     out = tmp_path / "killed"
-    assert kill_during(["denoise", seq, "--method", "bilateral", "--out", out],
-                       lambda: (tmp_path / "killed.partial" / "0000.exr").exists(), 0.5, seed=2)
-    assert not out.exists()  # the run was cut short: no folder under the final name
+    kill_before_done(["denoise", seq, "--method", "bilateral", "--out", out],
+                     lambda: (tmp_path / "killed.partial" / "0000.exr").exists(), out, work_s, seed=2)
     run("denoise", seq, "--method", "bilateral", "--out", out, "--overwrite")
     names = sorted(p.name for p in out.iterdir())
     assert names == sorted(p.name for p in (tmp_path / "clean").iterdir()) == [f"{i:04d}.exr" for i in range(4)] + ["run.json"]
@@ -196,10 +212,12 @@ def test_export_killed_and_rerun_writes_the_graph_of_an_uninterrupted_export(tmp
     """The uninterrupted export of the committed affinity network at scale 1 is the committed
     ``affinity_x1.onnx``, byte for byte (``rtdenoise export models/checkpoints/affinity.pt --out X``)."""
     ckpt = ROOT / "models" / "checkpoints"
+    clean = tmp_path / "clean"
+    clean.mkdir()
+    work_s = run("export", ckpt / "affinity.pt", "--out", clean / "a.onnx", started=lambda: any(clean.glob("a.tmp*.onnx")))
     out = tmp_path / "a.onnx"
-    assert kill_during(["export", ckpt / "affinity.pt", "--out", out], lambda: any(tmp_path.glob("a.tmp*.onnx")),
-                       2.0, seed=6)
-    assert not out.exists()  # only the temporary sibling was being written
+    kill_before_done(["export", ckpt / "affinity.pt", "--out", out], lambda: any(tmp_path.glob("a.tmp*.onnx")),
+                     out, work_s, seed=6)
     run("export", ckpt / "affinity.pt", "--out", out, "--overwrite")
     assert out.read_bytes() == (ckpt / "affinity_x1.onnx").read_bytes()
     assert list(tmp_path.glob("*.tmp*")) == []  # the rerun removed the killed writer's temporary file
