@@ -70,6 +70,8 @@ class SequenceConfig(Strict):
     reference_spp: int = Field(256, ge=0, description="paths per reference pixel over the pixel's box; 0 = none")
     reference_split: bool = Field(False, description="also write reference diffuse/specular")
     reshade: bool = Field(False, description="write reshade (A-SVGF temporal gradients); costs one more noisy pass")
+    gradient_samples: bool = Field(False, description="write gradient_samples (A-SVGF's forward-projected gradient "
+                                   "samples: 1/9 of the pixels re-shaded); needs the llvm variant")
     max_depth: int = Field(6, ge=1, description="path vertices, as Mitsuba's path: 2 = direct light only")
     rr_depth: int = Field(5, ge=1, description="Russian roulette from this depth on")
 
@@ -99,7 +101,8 @@ class SequenceConfig(Strict):
 
     def settings(self) -> RenderSettings:
         return RenderSettings(self.frames, tuple(self.output_size), self.scale, self.spp, self.reference_spp,
-                              self.reference_split, self.reshade, self.seed, TracerParams(self.max_depth, self.rr_depth))
+                              self.reference_split, self.reshade, self.seed, TracerParams(self.max_depth, self.rr_depth),
+                              self.gradient_samples)
 
     def job(self) -> SequenceJob:
         cam = self.camera.build() if self.camera is not None and not self.camera.from_scene else None

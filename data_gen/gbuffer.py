@@ -199,7 +199,7 @@ def shape_ids(scene: mi.Scene, si: mi.SurfaceInteraction3f, ids: dict[str, int])
     return out
 
 
-def _primary_hits(scene: mi.Scene, ray, ids: dict[str, int]):
+def primary_hits(scene: mi.Scene, ray, ids: dict[str, int]):
     """(valid (N,), p (3, N), shading normal (3, N), diffuse reflectance (3, N), object id (N,), direction (3, N))."""
     if isinstance(ray, list):  # scalar_rgb: one ray at a time; a miss has no BSDF to call
         n_rays = len(ray)
@@ -223,7 +223,7 @@ def _primary_hits(scene: mi.Scene, ray, ids: dict[str, int]):
 
 
 def gbuffer(scene: mi.Scene, ray, cam: CameraState, ids: dict[str, int], materials: dict[int, Material]) -> GBuffer:
-    v, p, n, alb, ids_np, d = _primary_hits(scene, ray, ids)
+    v, p, n, alb, ids_np, d = primary_hits(scene, ray, ids)
     per_pixel = textured_roughness(scene, ray, np.where(v, ids_np, 0), materials)
     p = np.where(v, p, 0).astype(np.float32)
     n = np.where(v, n, 0).astype(np.float32)

@@ -3,7 +3,8 @@
 Per frame t (time = t): load the scene state at t; trace the jittered primary rays (Halton(2, 3) jitter of
 rtdenoise.camera) for the noisy colour, its first-bounce split and hit distances; intersect the same rays for the
 G-buffers; derive motion from the rigid transforms of t-1 and t; optionally re-shade frame t-1's rays in the
-state of t (``reshade``); render the reference at output_size. Files are written through SequenceWriter (temp
+state of t (``reshade``) and re-shade frame t-1's forward-projected surface points (``gradient_samples``,
+data_gen/gradient_samples.py); render the reference at output_size. Files are written through SequenceWriter (temp
 file + rename); a frame whose files are complete on disk is skipped, so a rerun resumes. Each sequence folder
 records the job its frames come from (``render.json``), so a rerun with another config is refused instead of
 mixing frames of two renders.
@@ -25,11 +26,14 @@ import numpy as np
 
 from rtdenoise.atomic import pid_alive
 from rtdenoise.camera import halton_jitter
+from rtdenoise.errors import ConfigError
 from rtdenoise.exr import read_exr
 from rtdenoise.sequence import FORMAT_NAME, FORMAT_VERSION, SequenceMeta, SequenceWriter, frame_name, write_json_atomic
 
 from .gbuffer import CameraState, Material, gbuffer, make_rays, material_of, pixel_grid
+from .gradient_samples import PreviousFrame, gradient_samples, previous_frame
 from .integrator import Radiance, trace, trace_scalar
+from .mitsuba_env import is_vectorized
 from .motion import motion_vectors
 from .settings import RenderSettings, SequenceJob, TracerParams
 
@@ -137,8 +141,11 @@ def _image(a: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     return np.ascontiguousarray(a.reshape(-1, h, w), dtype=np.float32)
 
 
-def render_frame(source, t: int, st: RenderSettings, with_reference: bool = True) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray] | None]:
-    """Input channels (C, H, W) at input_size and the reference channels at output_size (or None)."""
+def render_frame(source, t: int, st: RenderSettings, with_reference: bool = True,
+                 previous: PreviousFrame | None = None) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray] | None]:
+    """Input channels (C, H, W) at input_size and the reference channels at output_size (or None).
+
+    ``previous``: frame t-1's colour and primary hits for ``gradient_samples`` (rendered again when None)."""
     size = st.input_size
     ctx = FrameContext(source, t)
     cam = camera_at(source, t)
@@ -167,6 +174,18 @@ def render_frame(source, t: int, st: RenderSettings, with_reference: bool = True
             prev = render_noisy(ctx, camera_at(source, t - 1), size, halton_jitter(t - 1), st.spp,
                                 st.frame_seed(t - 1), st.tracer)
             channels["reshade"] = prev["color"]
+    if st.gradient_samples:
+        if t == 0:
+            channels["gradient_samples"] = np.zeros((3, size[0] * size[1]), np.float32)  # no previous frame
+        else:
+            if not is_vectorized():
+                raise ConfigError("gradient_samples needs the llvm_ad_rgb variant (the scalar tracer draws one "
+                                  "random stream per frame, which cannot be replayed per pixel)")
+            if previous is None:
+                previous = previous_frame(FrameContext(source, t - 1), camera_at(source, t - 1), size, t - 1, st)
+            channels["gradient_samples"] = gradient_samples(
+                ctx, cam, size, previous, lambda oid: source.transform(oid, t) @ np.linalg.inv(source.transform(oid, t - 1)),
+                st.frame_seed(t - 1), st.spp, st.tracer)
     channels = {k: _image(v, size) for k, v in channels.items()}
     reference = None
     if st.reference_spp > 0 and with_reference:
@@ -212,7 +231,7 @@ def sequence_meta(job: SequenceJob, folder: Path) -> SequenceMeta:
         "contents": contents(job, folder), "per_frame": [frame_meta(job, t) for t in range(st.frames)],
         "scene": {"producer": "rtdenoise.data_gen", "variant": mi.variant(), **job.description,
                   "max_depth": st.tracer.max_depth, "rr_depth": st.tracer.rr_depth, "reshade": st.reshade,
-                  "reference_split": st.reference_split},
+                  "gradient_samples": st.gradient_samples, "reference_split": st.reference_split},
     })
 
 
@@ -243,7 +262,7 @@ def reference_key(job: SequenceJob) -> str | None:
     cfg = job.description.get("config")
     if cfg is None:
         return None
-    cfg = {k: v for k, v in cfg.items() if k not in ("name", "scale", "spp", "reshade")}
+    cfg = {k: v for k, v in cfg.items() if k not in ("name", "scale", "spp", "reshade", "gradient_samples")}
     return json.dumps({**job.description, "config": cfg}, sort_keys=True, default=str)
 
 
@@ -349,7 +368,12 @@ def render_jobs(jobs: list[SequenceJob], out: Path, shard: tuple[int, int] = (0,
         if j.settings.reference_spp > 0 and keys[j.name] is not None:
             donor = next((writers[d.name].path / "reference" / frame_name(t) for d in jobs
                           if d is not j and keys[d.name] == keys[j.name] and frame_done(writers[d.name], d.settings, t)), None)
-        channels, reference = render_frame(j.source, t, j.settings, with_reference=donor is None)
+        previous = None
+        if j.settings.gradient_samples and t > 0 and frame_done(writers[j.name], j.settings, t - 1):
+            # t-1's buffers as written (float32, so equal to rendering them again)
+            previous = PreviousFrame.of_channels(read_exr(writers[j.name].path / "input" / frame_name(t - 1),
+                                                          ["color", "position", "object_id"]))
+        channels, reference = render_frame(j.source, t, j.settings, with_reference=donor is None, previous=previous)
         w = writers[j.name]
         if donor is not None:
             _copy_atomic(donor, w.path / "reference" / frame_name(t))  # the reference is the costly part: render it once

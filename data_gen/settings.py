@@ -24,6 +24,7 @@ class RenderSettings:
     reshade: bool = False
     seed: int = 0
     tracer: TracerParams = field(default_factory=TracerParams)
+    gradient_samples: bool = False  # A-SVGF's forward-projected gradient samples (data_gen/gradient_samples.py)
 
     @property
     def input_size(self) -> tuple[int, int]:
@@ -32,7 +33,8 @@ class RenderSettings:
 
     @property
     def channels(self) -> list[str]:
-        return list(REQUIRED_INPUT_CHANNELS) + (["reshade"] if self.reshade else [])
+        return (list(REQUIRED_INPUT_CHANNELS) + (["reshade"] if self.reshade else [])
+                + (["gradient_samples"] if self.gradient_samples else []))
 
     def frame_seed(self, t: int) -> int:
         return self.seed * 10000 + t

@@ -45,6 +45,8 @@ _SPECS = [
     ChannelSpec("specular_hitdist", ("Y",), "primary hit to next hit along the specular path (0 = none)", gbuffer=True),
     ChannelSpec("object_id", ("Y",), "integer shape id stored as float (0 = background)", gbuffer=True),
     ChannelSpec("reshade", RGB, "previous frame's rays shaded with the current scene state (A-SVGF gradients)", gbuffer=False, optional=True),
+    ChannelSpec("gradient_samples", ("new", "old", "valid"), "forward-projected previous samples re-shaded now: "
+                "luminance now and before, 1 at the landing pixel (A-SVGF gradients)", gbuffer=False, optional=True),
 ]
 
 CHANNELS: dict[str, ChannelSpec] = {s.name: s for s in _SPECS}

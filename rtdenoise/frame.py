@@ -48,6 +48,7 @@ class Frame:
     specular_hitdist: Tensor | None = None
     object_id: Tensor | None = None
     reshade: Tensor | None = None
+    gradient_samples: Tensor | None = None
     camera: Camera | None = None
     jitter: Tensor | None = None
     index: int = 0

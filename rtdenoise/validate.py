@@ -2,7 +2,8 @@
 
 Errors (exit 1): unreadable/unknown-version metadata, missing frames, missing channels, wrong sizes, wrong
 pixel types, truncated files, NaN/Inf in a G-buffer, normals not unit length on hit pixels, depth <= 0 on a hit,
-non-zero G-buffers on background pixels, frame 0 with motion, depth that is not the view-space z of position,
+non-zero G-buffers on background pixels, frame 0 with motion, ``gradient_samples`` that are not one sample per 3x3
+stratum (valid not 0/1, values where none landed, negative luminances, more than one per stratum, any on frame 0), depth that is not the view-space z of position,
 positions that do not project onto pixel_centre + jitter, colour != diffuse + specular + emission, frame files
 beyond the ``frames`` that sequence.json lists (left by another render).
 Warnings: NaN/Inf in radiance channels (renderers produce them; denoisers must cope).
@@ -17,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+import torch.nn.functional as F
 
 from .camera import pixel_centres, project, world_to_camera
 from .errors import FormatError
@@ -55,13 +57,37 @@ def _max_stat(report: Report, key: str, value: float) -> None:
     report.stats[key] = max(report.stats.get(key, 0.0), float(value))
 
 
+GRADIENT_STRATUM = 3  # gradient_samples: at most one per 3x3 stratum of the frame
+
+
+def _check_gradient_samples(g: torch.Tensor, path, i: int, report: Report) -> None:
+    """format v1's ``gradient_samples`` (1, 3, H, W) = (new, old, valid): docs/FORMAT.md."""
+    new_old, valid = g[:, :2], g[:, 2:3]
+    if not torch.isin(valid, torch.tensor([0.0, 1.0], dtype=valid.dtype)).all():
+        report.problems.append(f"{path}: channel 'gradient_samples' valid is not 0 or 1 everywhere")
+        return
+    if (new_old * (1 - valid)).abs().amax().item() > 0:
+        report.problems.append(f"{path}: channel 'gradient_samples' has new/old values where no sample landed (valid 0)")
+    if (new_old < 0).any():
+        report.problems.append(f"{path}: channel 'gradient_samples' has negative luminances")
+    h, w = valid.shape[-2:]
+    per_stratum = F.avg_pool2d(valid.float(), GRADIENT_STRATUM, ceil_mode=True, divisor_override=1)
+    if per_stratum.amax().item() > 1:
+        report.problems.append(f"{path}: channel 'gradient_samples' has {int((per_stratum > 1).sum())} 3x3 strata "
+                               f"with more than one sample; expected at most one per stratum")
+    if i == 0 and valid.any():
+        report.problems.append(f"{path}: frame 0 has gradient samples; expected none (no previous frame)")
+
+
 def _check_frame(seq: Sequence, i: int, report: Report) -> None:
     path = seq.input_path(i)
     f = seq.frame(i, finite_gbuffers=True)  # raises on missing/size/dtype/truncated/NaN G-buffers
-    for name in ("color", "diffuse", "specular", "emission", "reshade"):
+    for name in ("color", "diffuse", "specular", "emission", "reshade", "gradient_samples"):
         t = getattr(f, name)
         if t is not None and not torch.isfinite(t).all():
             report.warnings.append(f"{path}: {int((~torch.isfinite(t)).sum())} NaN/Inf values in radiance channel {name!r}")
+    if f.gradient_samples is not None:
+        _check_gradient_samples(f.gradient_samples.nan_to_num(0.0), path, i, report)
     n_len = f.normal.norm(dim=1, keepdim=True)
     hit = n_len > 0.5
     bg = ~hit

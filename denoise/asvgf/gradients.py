@@ -1,10 +1,16 @@
 """A-SVGF gradient passes (Q2RTX asvgf_gradient_img / asvgf_gradient_atrous): temporal gradients per 3x3
 stratum, their a-trous filter at 1/3 resolution, and the antilag factor lambda.
 
-Gradient source: format v1's ``reshade`` holds the previous frame's rays (same pixel, same random numbers)
-shaded with the current scene, so delta = L(reshade_t) - L(color_{t-1}) is the true temporal change of that
-sample, exactly as the renderer-side re-shading of A-SVGF gives it, on the previous frame's pixel grid. Per
-stratum the sample is the pixel brightest in the previous frame (Q2RTX picks the brightest matching pixel).
+Two gradient sources (``ASVGFParams.forward_gradients`` picks where a sequence has both):
+
+- format v1's ``gradient_samples`` (the paper's and Q2RTX's): per stratum of the previous frame, its brightest
+  sample's surface point moved with its object, projected into *this* frame and shaded there with the previous
+  random numbers (data_gen/gradient_samples.py). delta = L_new - L_old is a change of shading only; it lands on
+  this frame's grid, so lambda needs no reprojection (:func:`forward_gradient_lambda`).
+- ``reshade``: the previous frame's rays (same pixel, same random numbers) shaded with the current scene, so
+  delta = L(reshade_t) - L(color_{t-1}) on the previous frame's pixel grid (:func:`gradient_lambda`); an object
+  that moved is a change there (its ray now hits something else), and a camera move over a static scene is none.
+  Per stratum the sample is the pixel brightest in the previous frame (Q2RTX picks the brightest matching pixel).
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ import torch.nn.functional as F
 from torch import Tensor
 
 from ..common.color import luminance
+from ..common.gbuffer import Guide
 from ..common.reproject import PrevGeometry
 from ..common.taps import Padded
 from ..common.weights import normal_power
@@ -31,6 +38,13 @@ def _strata(x: Tensor) -> Tensor:
     return x.reshape(b, c, STRATUM * STRATUM, hh, ww)
 
 
+def _pick(s: Tensor, score: Tensor) -> Tensor:
+    """(B, C, 9, h3, w3) strata -> (B, C, h3, w3): each stratum's pixel of highest ``score`` (B, 9, h3, w3)."""
+    pick = score.argmax(1, keepdim=True)
+    # expand_as, not expand(-1, C, ...): the traced ONNX export needs the target shape as a tensor
+    return s.gather(2, pick[:, None].expand_as(s[:, :, :1])).squeeze(2)
+
+
 def sample_gradients(reshade_lum: Tensor, prev_lum: Tensor, prev: PrevGeometry) -> tuple[Tensor, Tensor]:
     """Per stratum: (delta, Delta) of the brightest previous-frame pixel, and its geometry.
 
@@ -43,9 +57,7 @@ def sample_gradients(reshade_lum: Tensor, prev_lum: Tensor, prev: PrevGeometry) 
     inside = _strata(torch.ones_like(prev_lum))[:, 0]  # (B, 9, h3, w3): 0 on padding
     # brightest previous luminance among the stratum's surface pixels (background: no re-shaded surface)
     score = torch.where((inside > 0) & (s[:, 6] > 0), s[:, 1], torch.full_like(s[:, 1], -1.0))
-    pick = score.argmax(1, keepdim=True)
-    # expand_as, not expand(-1, C, ...): the traced ONNX export needs the target shape as a tensor
-    chosen = s.gather(2, pick[:, None].expand_as(s[:, :, :1])).squeeze(2)  # (B, 7, h3, w3)
+    chosen = _pick(s, score)  # (B, 7, h3, w3)
     l_re, l_prev = chosen[:, 0:1], chosen[:, 1:2]
     grad = torch.cat([l_re - l_prev, torch.maximum(l_re, l_prev)], 1)
     return grad, chosen[:, 2:7]
@@ -111,3 +123,22 @@ def gradient_lambda(reshade: Tensor, prev_lum: Tensor, prev: PrevGeometry, param
     grad = filter_gradients(grad, geo, int(params.gradient_iterations), params.sigma_n)
     lam = antilag_lambda(grad, params.gradient_tolerance, params.lambda_max_3x3)
     return to_full_res(lam, prev_lum.shape[-2:])
+
+
+def forward_gradient_lambda(samples: Tensor, guide: Guide, params, max_radiance: float) -> Tensor:
+    """The chain from format v1's ``gradient_samples`` (B, 3, H, W) = (L_new, L_old, valid): (B, 1, H, W) lambda on
+    this frame's grid.
+
+    Per stratum of this frame the landed sample (at most one; none: an invalid stratum the filter fills from its
+    neighbours) with this frame's depth and normal at its pixel; gradients (L_new - L_old, max(L_new, L_old)),
+    both a-trous filtered (:func:`filter_gradients`), lambda = |delta'| / Delta' (:func:`antilag_lambda`)."""
+    dtype = guide.depth.dtype
+    lum = samples[:, :2].to(dtype).nan_to_num(0.0, 0.0, 0.0).clamp(0.0, max_radiance)
+    valid = (samples[:, 2:3] > 0.5).to(dtype) * guide.hit
+    s = _strata(torch.cat([lum, guide.depth, guide.normal, valid], 1))  # (B, 7, 9, h3, w3)
+    chosen = _pick(s, s[:, 6])
+    l_new, l_old, v = chosen[:, 0:1], chosen[:, 1:2], chosen[:, 6:7]
+    grad = torch.cat([l_new - l_old, torch.maximum(l_new, l_old)], 1) * v
+    grad = filter_gradients(grad, chosen[:, 2:7], int(params.gradient_iterations), params.sigma_n)
+    lam = antilag_lambda(grad, params.gradient_tolerance, params.lambda_max_3x3)
+    return to_full_res(lam, samples.shape[-2:])

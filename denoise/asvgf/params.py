@@ -21,6 +21,11 @@ class ASVGFParams(SVGFParams):
                                         "Q2RTX 10")
     gradient_iterations: int = setting(3, "a-trous iterations on the 1/3-res gradients (3x3 taps, step 2^i)",
                                        "paper: a few; this project 3", (0, 6))
+    forward_gradients: bool = setting(
+        True, "temporal gradients from the forward-projected samples (channel gradient_samples: shading change of "
+        "the same surface point, on this frame's grid) where a sequence has them; false, or a sequence without "
+        "them: from reshade (the previous frame's rays re-shaded: motion counts as change)",
+        "Schied et al. 2018 sec. 4, Q2RTX asvgf_fwd_project (reshade: this project's earlier form)")
     lambda_max_3x3: bool = setting(True, "dilate lambda by its 3x3 low-res max (catches stratum edges)", "Q2RTX")
     levels: int = setting(5, "maximum a-trous levels (the per-pixel count is 1..levels)", "paper 5", (0, 8))
     adaptive_levels: bool = setting(True, "per-pixel level count from the estimated noise (skipped work skipped)",

@@ -1,4 +1,4 @@
-"""A-SVGF step: gradients (from ``reshade``) -> lambda -> SVGF temporal with adaptive alpha and history shrink ->
+"""A-SVGF step: gradients (from ``gradient_samples``, else ``reshade``) -> lambda -> SVGF temporal with adaptive alpha and history shrink ->
 variance -> a-trous with a per-pixel level count -> remodulate."""
 
 from __future__ import annotations
@@ -17,27 +17,29 @@ from ..svgf.atrous import atrous
 from ..svgf.filter_moments import estimate_variance
 from ..svgf.reproject import temporal_accumulate
 from .adaptive_atrous import adaptive_atrous, dense_adaptive_atrous, level_count
-from .gradients import gradient_lambda
+from .gradients import forward_gradient_lambda, gradient_lambda
 from .params import ASVGFParams, ASVGFState
 
 CHANNELS = ("color", "albedo", "specular_albedo", "normal", "depth", "position", "motion", "object_id")
 
 
 def channels(contents, present) -> list[str]:
-    """``reshade`` only where shading can change under a fixed surface: moving objects (shadows), changing
-    lights, or specular seen from a moving camera; without it A-SVGF runs SVGF's temporal filter."""
+    """The gradient inputs (``gradient_samples``, ``reshade``) only where shading can change under a fixed surface:
+    moving objects (shadows), changing lights, or specular seen from a moving camera; without them A-SVGF runs
+    SVGF's temporal filter."""
     names = list(CHANNELS)
     if contents is None or contents.emission:
         names.append("emission")
     if contents is None or contents.moving_objects or contents.changing_lights or (
             contents.specular and contents.moving_camera):
-        names.append("reshade")
+        names += ["gradient_samples", "reshade"]
     return [n for n in names if n in present]
 
 
 def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_free: bool = False
          ) -> tuple[Tensor, ASVGFState]:
-    """Denoise one frame with A-SVGF (inputs as :func:`..svgf.step.step`, plus ``reshade`` when present).
+    """Denoise one frame with A-SVGF (inputs as :func:`..svgf.step.step`, plus ``gradient_samples`` or
+    ``reshade`` when present: ``params.forward_gradients`` picks where both are).
 
     ``branch_free``: as SVGF's (the ONNX export); the adaptive levels then run in the dense masked form
     (:func:`.adaptive_atrous.dense_adaptive_atrous`, equal to the compacted one) and ``stats`` is None.
@@ -49,11 +51,14 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_fre
     demod = demodulate(frame, params.max_radiance, params.albedo_eps, need_position=frame.camera is not None,
                        specular_in_albedo=params.specular_in_albedo)
     state, ok = guard_history(state, frame, branch_free)
-    lam_prev = None
-    if state is not None and frame.reshade is not None and state.luminance is not None:
+    lam_prev = lam_here = None  # lambda on the previous frame's grid (reshade) or on this one (gradient_samples)
+    if state is not None and frame.gradient_samples is not None and params.forward_gradients:
+        lam_here = forward_gradient_lambda(frame.gradient_samples, demod.guide, params, params.max_radiance)
+    elif state is not None and frame.reshade is not None and state.luminance is not None:
         lam_prev = gradient_lambda(frame.reshade, state.luminance.to(demod.compute_dtype), state.prev, params,
                                    params.max_radiance)
-    illum, moments, h, antilag, conf = temporal_accumulate(frame, demod, state, params, lam_prev, history_ok=ok)
+    illum, moments, h, antilag, conf = temporal_accumulate(frame, demod, state, params, lam_prev, history_ok=ok,
+                                                           antilag_here=lam_here)
     illum, variance = estimate_variance(illum, moments, h, demod.guide, params, branch_free=branch_free)
     counts = level_count(illum, variance, demod.guide.hit, params) if params.adaptive_levels else None
     stats = None

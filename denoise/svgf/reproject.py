@@ -43,7 +43,8 @@ def reproject_history(frame: Frame, demod: Demodulated, state, params, extra: Te
 
 
 def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag_prev: Tensor | None = None,
-                        history_ok: Tensor | None = None) -> tuple[Tensor, Tensor, Tensor, Tensor | None, Tensor]:
+                        history_ok: Tensor | None = None, antilag_here: Tensor | None = None
+                        ) -> tuple[Tensor, Tensor, Tensor, Tensor | None, Tensor]:
     """Exponential moving average of illumination and moments with SVGF's history-length schedule.
 
     The new sample first passes the firefly clamp (denoise/common/firefly.py): its luminance at most
@@ -51,7 +52,8 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     std where that is higher. h = min(max_history, h_prev + 1), 1 after a reset; alpha = max(alpha_min, 1 / h) for
     colour (alpha_min 0.05)
     and moments (0.2) (Falcor). ``antilag_prev`` (A-SVGF's lambda in [0, 1], (B, 1, H, W) on the *previous*
-    frame's pixel grid, where the gradients were shaded) is reprojected with the history; it shrinks the history
+    frame's pixel grid, where the gradients were shaded) is reprojected with the history; ``antilag_here`` (the
+    forward-projected gradients' lambda, already on this frame's grid) is used as it is. Lambda shrinks the history
     to h_prev (1 - lambda)^10 and raises alpha to (1 - lambda) alpha + lambda (Q2RTX asvgf_temporal).
 
     Returns: (integrated illumination (B, 3, H, W), moments (B, 2, H, W), history length (B, 1, H, W),
@@ -76,8 +78,8 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     cur_m = sample_moments(sample)
     h_prev = prev_h.clamp_min(0)
     antilag = None
-    if antilag_prev is not None:
-        antilag = prev_antilag.clamp(0, 1) * conf
+    if antilag_prev is not None or antilag_here is not None:
+        antilag = (prev_antilag if antilag_here is None else antilag_here.to(h_prev.dtype)).clamp(0, 1) * conf
         h_prev = h_prev * (1 - antilag) ** params.history_shrink_power
     h = conf * torch.clamp(h_prev + 1, max=float(params.max_history)) + (1 - conf) * one
     a_c = torch.maximum(1 / h, params.alpha_color * one)
