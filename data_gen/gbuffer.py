@@ -35,6 +35,21 @@ def ray_directions(cam: CameraState, size: tuple[int, int], x: np.ndarray, y: np
     return dc @ cam.to_world[:3, :3].T
 
 
+ALIGN = 64  # bytes: drjit's LLVM backend emits aligned vector loads only for inputs it finds 32-byte aligned
+
+
+def aligned(a: np.ndarray, dtype) -> np.ndarray:
+    """A contiguous copy of ``a`` at an ALIGN-byte address. drjit reads numpy inputs in place and compiles their
+    alignment into the kernel, so numpy's varying 16-byte alignment would make every launch a new kernel (measured:
+    0.3 s of LLVM compilation per path-tracing launch at 64x64, instead of a cache hit)."""
+    a = np.asarray(a, dtype).ravel()
+    buf = np.empty(a.nbytes + ALIGN, np.uint8)
+    start = -buf.ctypes.data % ALIGN
+    out = buf[start:start + a.nbytes].view(dtype)
+    out[:] = a
+    return out
+
+
 def make_rays(cam: CameraState, size: tuple[int, int], x: np.ndarray, y: np.ndarray):
     """One mi.Ray3f holding all rays (vectorized variants) or a list of scalar rays (scalar_rgb)."""
     d = ray_directions(cam, size, np.asarray(x, np.float64), np.asarray(y, np.float64))
@@ -45,8 +60,8 @@ def make_rays(cam: CameraState, size: tuple[int, int], x: np.ndarray, y: np.ndar
     if mi.variant().startswith("scalar"):
         o32, d32, t32 = o.astype(np.float32), d.astype(np.float32), maxt.astype(np.float32)
         return [mi.Ray3f(mi.Point3f(*map(float, o32[i])), mi.Vector3f(*map(float, d32[i])), float(t32[i])) for i in range(len(o32))]
-    return mi.Ray3f(mi.Point3f(*(o[:, k].astype(np.float32) for k in range(3))),
-                    mi.Vector3f(*(d[:, k].astype(np.float32) for k in range(3))), mi.Float(maxt.astype(np.float32)))
+    return mi.Ray3f(mi.Point3f(*(aligned(o[:, k], np.float32) for k in range(3))),
+                    mi.Vector3f(*(aligned(d[:, k], np.float32) for k in range(3))), mi.Float(aligned(maxt, np.float32)))
 
 
 def pixel_grid(size: tuple[int, int], jitter: tuple[float, float] = (0.0, 0.0), repeat: int = 1) -> tuple[np.ndarray, np.ndarray]:

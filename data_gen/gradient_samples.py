@@ -25,7 +25,7 @@ import numpy as np
 
 from rtdenoise.camera import halton_jitter
 
-from .gbuffer import CameraState, gbuffer, make_rays, pixel_grid, primary_hits
+from .gbuffer import CameraState, aligned, gbuffer, make_rays, pixel_grid, primary_hits
 from .integrator import trace
 from .motion import project_points
 
@@ -58,7 +58,8 @@ def replay_sampler(seed: int, index: np.ndarray):
     """The random streams of chosen lanes of ``mi.load_dict({"type": "independent"}).seed(seed, n)``: lane k gets
     the stream of sample index ``index[k]`` (PCG32 seeded with tea(seed, index), Mitsuba's independent sampler),
     whatever the wavefront size. It duck-types the two calls the tracer makes (next_1d, next_2d)."""
-    v0, v1 = mi.sample_tea_32(mi.UInt32(seed), mi.UInt32(np.asarray(index, np.uint32)))
+    # an opaque seed: a literal would be compiled into the kernel, one kernel per frame
+    v0, v1 = mi.sample_tea_32(dr.opaque(mi.UInt32, seed), mi.UInt32(aligned(index, np.uint32)))
     rng = mi.PCG32(len(index))
     rng.seed(v0, v1)
     return _replay_sampler_type()(rng)
@@ -102,6 +103,21 @@ def _strata_of(px: np.ndarray, py: np.ndarray, w: int) -> np.ndarray:
     return (py // STRATUM) * (-(-w // STRATUM)) + px // STRATUM
 
 
+def brightest_per_stratum(lum: np.ndarray, hit: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """Flat pixel indices of the brightest hit pixel of each 3x3 stratum that has one (ties: the first in row-major
+    order within the stratum)."""
+    w, h = size
+    h3, w3 = -(-h // STRATUM), -(-w // STRATUM)
+    score = np.full((h3 * STRATUM, w3 * STRATUM), -np.inf)
+    score[:h, :w] = np.where(hit, lum, -np.inf).reshape(h, w)
+    blocks = score.reshape(h3, STRATUM, w3, STRATUM).transpose(0, 2, 1, 3).reshape(h3, w3, STRATUM * STRATUM)
+    k = blocks.argmax(-1)
+    ys = np.arange(h3)[:, None] * STRATUM + k // STRATUM
+    xs = np.arange(w3)[None, :] * STRATUM + k % STRATUM
+    found = np.isfinite(np.take_along_axis(blocks, k[..., None], -1)[..., 0])
+    return (ys * w + xs)[found]
+
+
 def gradient_samples(ctx, cam: CameraState, size: tuple[int, int], prev: PreviousFrame, relative, seed_prev: int,
                      spp: int, params) -> np.ndarray:
     """(3, N) float32: (new, old, valid) of the forward-projected samples at their landing pixels.
@@ -113,10 +129,9 @@ def gradient_samples(ctx, cam: CameraState, size: tuple[int, int], prev: Previou
     n_px = w * h
     out = np.zeros((3, n_px), np.float32)
     lum_prev = np.nan_to_num(LUMA @ prev.color.astype(np.float64), nan=0.0, posinf=0.0, neginf=0.0)
-    src = np.flatnonzero(prev.object_id > 0)  # a background pixel has no surface point to move
+    src = brightest_per_stratum(lum_prev, prev.object_id > 0, size)  # a background pixel has no surface to move
     if len(src) == 0:
         return out
-    src = src[_first_per_group(_strata_of(src % w, src // w, w), lum_prev[src])]
     x_prev = prev.position[:, src].astype(np.float64)
     oid = prev.object_id[src]
     x_now = np.empty_like(x_prev)

@@ -7,8 +7,8 @@ import sys
 
 import numpy as np
 
-from rtdenoise.channels import CHANNELS
 from rtdenoise.exr import read_exr, write_exr
+from rtdenoise.sequence import Sequence
 from rtdenoise.validate import validate_sequence
 
 
@@ -25,7 +25,7 @@ def test_validate_accepts_both_conformance_sequences(conformance_dir):
 
 
 def _edit(path, fn):
-    c = read_exr(path, list(CHANNELS))
+    c = read_exr(path, Sequence(path.parent.parent).meta.channels)  # the sequence's channels (some are optional)
     fn(c)
     write_exr(path, c)
 
