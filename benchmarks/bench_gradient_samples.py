@@ -1,10 +1,11 @@
 """A-SVGF's two gradient sources, for docs/DENOISERS.md (prints; not a test).
 
-    .venv/bin/python benchmarks/bench_gradient_samples.py [--size 64] [--frames 4] [--no-lambda]
+    .venv/bin/python benchmarks/bench_gradient_samples.py [--size 64] [--frames 8] [--no-lambda]
 
 1. render cost per frame (llvm_ad_rgb, 1 spp, max_depth 6, family smoke, median over frames 1..--frames rendered in
-   order, each with its own seed as in a sequence render; median, the configurations interleaved): the frame without gradients, + ``reshade`` (the whole previous frame re-rendered), + ``gradient_samples`` with frame t-1's
-   buffers given (what the render loop reads from t-1's file) and without (rendered again);
+   order, each with its own seed as in a sequence render, the configurations interleaved frame by frame): the
+   frame without gradients, + ``reshade`` (the whole previous frame re-rendered), + ``gradient_samples`` with
+   frame t-1's buffers given (what the render loop reads from t-1's file) and without (rendered again);
 2. lambda statistics of both sources on the three cases of tests/test_asvgf_forward_gradients.py (same scenes,
    sizes and regions): a rigidly moving diffuse object (max_depth 2 and 4), an orbit over static glossy spheres, a
    light switching on.
@@ -154,7 +155,7 @@ def lambda_stats(root: Path) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=64)
-    ap.add_argument("--frames", type=int, default=4)
+    ap.add_argument("--frames", type=int, default=8)
     ap.add_argument("--no-lambda", action="store_true", help="only the render cost")
     a = ap.parse_args()
     print("variant:", init_mitsuba())
