@@ -121,7 +121,11 @@ class SequenceConfig(Strict):
                 source = make_scene(self.family, self.seed, self.params, cam)
             except KeyError as e:
                 raise ConfigError(f"sequence {self.name!r}: params: {e.args[0]}") from None
-        desc = {**source.describe(), "seed": self.seed, "config": self.model_dump(mode="json", exclude_none=True)}
+        config = self.model_dump(mode="json", exclude_none=True)
+        if not self.gradient_samples:
+            # off, the record is what it was before the key existed: those folders resume instead of being refused
+            config.pop("gradient_samples")
+        desc = {**source.describe(), "seed": self.seed, "config": config}
         return SequenceJob(self.name, source, self.settings(), desc)
 
 

@@ -141,6 +141,13 @@ def _image(a: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     return np.ascontiguousarray(a.reshape(-1, h, w), dtype=np.float32)
 
 
+def check_replayable(names: list[str]) -> None:
+    """gradient_samples replay per-pixel random streams: the vectorized tracer's (one stream per sample)."""
+    if names and not is_vectorized():
+        raise ConfigError(f"{', '.join(names)}: gradient_samples needs the llvm_ad_rgb variant (the scalar tracer "
+                          "draws one random stream per frame, which cannot be replayed per pixel)")
+
+
 def render_frame(source, t: int, st: RenderSettings, with_reference: bool = True,
                  previous: PreviousFrame | None = None) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray] | None]:
     """Input channels (C, H, W) at input_size and the reference channels at output_size (or None).
@@ -178,9 +185,7 @@ def render_frame(source, t: int, st: RenderSettings, with_reference: bool = True
         if t == 0:
             channels["gradient_samples"] = np.zeros((3, size[0] * size[1]), np.float32)  # no previous frame
         else:
-            if not is_vectorized():
-                raise ConfigError("gradient_samples needs the llvm_ad_rgb variant (the scalar tracer draws one "
-                                  "random stream per frame, which cannot be replayed per pixel)")
+            check_replayable(["this sequence"])
             if previous is None:
                 previous = previous_frame(FrameContext(source, t - 1), camera_at(source, t - 1), size, t - 1, st)
             channels["gradient_samples"] = gradient_samples(
@@ -231,7 +236,8 @@ def sequence_meta(job: SequenceJob, folder: Path) -> SequenceMeta:
         "contents": contents(job, folder), "per_frame": [frame_meta(job, t) for t in range(st.frames)],
         "scene": {"producer": "rtdenoise.data_gen", "variant": mi.variant(), **job.description,
                   "max_depth": st.tracer.max_depth, "rr_depth": st.tracer.rr_depth, "reshade": st.reshade,
-                  "gradient_samples": st.gradient_samples, "reference_split": st.reference_split},
+                  "reference_split": st.reference_split,
+                  **({"gradient_samples": True} if st.gradient_samples else {})},
     })
 
 
@@ -350,6 +356,7 @@ def render_jobs(jobs: list[SequenceJob], out: Path, shard: tuple[int, int] = (0,
     from tqdm import tqdm
 
     i, n = shard
+    check_replayable([j.name for j in jobs if j.settings.gradient_samples])  # before any frame
     items = [(j, t) for j in jobs for t in range(j.settings.frames)]
     mine = [it for k, it in enumerate(items) if k % n == i]
     claim_folders(jobs, out, overwrite)

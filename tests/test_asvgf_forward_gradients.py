@@ -107,6 +107,16 @@ def test_gradient_samples_are_the_same_whether_the_previous_frame_is_read_or_ren
     np.testing.assert_array_equal(channels["gradient_samples"], on_disk)
 
 
+def test_without_gradient_samples_a_job_records_its_config_as_before_the_key():
+    """Folders rendered before ``gradient_samples`` existed record no such key; a config that leaves it off records
+    the same, so those folders resume instead of being refused as another render."""
+    from rtdenoise.data_gen.config import SequenceConfig
+
+    base = {"name": "s", "family": "smoke", "frames": 2, "output_size": (16, 16)}
+    assert "gradient_samples" not in SequenceConfig(**base).job().description["config"]
+    assert SequenceConfig(**base, gradient_samples=True).job().description["config"]["gradient_samples"] is True
+
+
 def test_validate_checks_the_gradient_samples(render, tmp_path):
     import shutil
 
