@@ -43,7 +43,8 @@ class MethodSpec(Strict):
     name: str = Field(description="label in tables and plots")
     method: str = Field(description=f"one of {METHODS}")
     params: Path | None = Field(None, description="classical: params YAML (e.g. a tuning result)")
-    overrides: dict = Field(default_factory=dict, description="classical: parameter values replacing the defaults")
+    overrides: dict = Field(default_factory=dict, description="classical: parameter values replacing the defaults; "
+                            "neural: the model's runtime settings (models/config.py RUNTIME_SETTINGS)")
     model: Path | None = Field(None, description="neural/onnx: model file; neural without it: the committed default")
     scales: list[float] | None = Field(None, description="run only on sequences of these scales (default: all)")
     full_pipeline: bool = Field(False, description="classical: ignore the sequence's contents flags and run every "
@@ -93,7 +94,14 @@ def method_problems(k: int, spec: MethodSpec) -> list[str]:
             except ValueError as e:
                 problems.append(str(e))
     else:
-        for key in ("params", "overrides"):
+        if spec.method == "neural" and spec.overrides:
+            from rtdenoise.models.config import RUNTIME_SETTINGS
+
+            bad = sorted(set(spec.overrides) - set(RUNTIME_SETTINGS))
+            if bad:
+                problems.append(f"{where}.overrides: {', '.join(bad)}: a trained model takes its runtime settings "
+                                f"only ({', '.join(RUNTIME_SETTINGS)})")
+        for key in ("params",) + (() if spec.method == "neural" else ("overrides",)):
             if getattr(spec, key):
                 problems.append(f"{where}.{key}: only the classical methods ({', '.join(CLASSICAL)}) take {key}")
     if spec.method == "onnx" and spec.model is None:

@@ -82,6 +82,18 @@ def with_taa(frames: Iterator[tuple[int, torch.Tensor, float]], seq: Sequence
         yield i, out, ms + (time.perf_counter() - t) * 1e3
 
 
+def runtime_overrides(cfg, overrides: dict, where: str):
+    """``cfg`` (a trained model's config) with ``overrides`` of its runtime settings (models/config.py
+    ``RUNTIME_SETTINGS``, the ones no weight depends on); any other key is refused, naming it."""
+    from rtdenoise.models.config import RUNTIME_SETTINGS
+
+    bad = sorted(set(overrides) - set(RUNTIME_SETTINGS)) if hasattr(cfg, "emission_hold_clamp") else sorted(overrides)
+    if bad:
+        raise ConfigError(f"{where}: overrides {', '.join(bad)}: a trained model takes overrides of its runtime "
+                          f"settings only ({', '.join(RUNTIME_SETTINGS)}; the affinity network)")
+    return type(cfg).model_validate({**cfg.model_dump(), **overrides})
+
+
 def run_method(method: str, seq: Sequence, params: str | Path | None = None, model: str | Path | None = None,
                overrides: dict | None = None, full_pipeline: bool = False, taa: bool = False
                ) -> tuple[Iterator[tuple[int, torch.Tensor, float]], dict]:
@@ -90,7 +102,8 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
     ``taa``: follow every output with the engine's temporal anti-aliasing pass (:mod:`rtdenoise.denoise.taa`,
     Falcor's defaults); its time is added to each frame's ms.
 
-    ``overrides``: classical parameter values replacing those of ``params`` (e.g. {"adaptive_levels": False}).
+    ``overrides``: classical parameter values replacing those of ``params`` (e.g. {"adaptive_levels": False});
+    neural: runtime settings of the model's config (:func:`runtime_overrides`).
     ``full_pipeline``: classical methods ignore the sequence's ``contents`` and run every path (specular,
     emission) as if the scene had it: the cost that modelling only what the scene needs avoids.
     """
@@ -163,6 +176,8 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
             raise FileNotFoundError(f"{path}: no model for scale {seq.meta.scale:g}; committed defaults exist for "
                                     f"scales {have or 'none yet'} (train one: docs/MODELS.md)")
         net = load_model(path)
+        if overrides:
+            net.cfg = runtime_overrides(net.cfg, overrides, str(path))
         state = {"s": None}
 
         @torch.no_grad()

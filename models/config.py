@@ -10,6 +10,9 @@ from rtdenoise.config import Strict
 from rtdenoise.denoise.common.reproject import ReprojectConfig
 
 # G-buffer inputs the network can take (each optional: a diffuse-only model drops the specular ones).
+# AffinityConfig fields that change no weight's shape or meaning: a bench or a user may set them on a trained model
+# (``rtdenoise bench`` methods.overrides, :func:`rtdenoise.app.methods.run_method`)
+RUNTIME_SETTINGS = ("emission_surface_motion", "emission_sample_hold", "emission_hold_clamp", "max_radiance")
 MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "emission", "jitter")
 
 # Width of each size: (low-res feature width, full-res U-Net widths level 1/2/3). Chosen so that MAC per output
@@ -77,6 +80,9 @@ class AffinityConfig(Strict):
     emission_sample_hold: bool = Field(True, description="upscaling: each output pixel holds the emission of the "
                                        "last sample inside it (read with the nearest emitter's motion, clamped to "
                                        "this frame's 3x3 min/max); false: blended as the albedo")
+    emission_hold_clamp: bool = Field(True, description="with emission_sample_hold: a held pixel without a sample "
+                                      "inside it this frame is clamped to the 3x3 min/max (the filters' setting, "
+                                      "denoise/common/params.py)")
     albedo_eps: float = Field(1e-3, gt=0.0, description="demodulation floor max(albedo, eps)")
     max_radiance: float = Field(65504.0, gt=1.0, description="input radiance ceiling (fireflies, +Inf)")
 

@@ -64,3 +64,24 @@ def test_a_bench_without_methods_is_refused_naming_the_key():
 
     with pytest.raises(ConfigError, match="methods"):
         load_bench_config(ROOT / "configs/bench/smoke.yaml", ["methods=[]"])
+
+
+def test_a_network_method_takes_overrides_of_its_runtime_settings_only(conformance_dir):
+    """methods.overrides on the network: a runtime setting (models/config.py RUNTIME_SETTINGS) is checked at load
+    and reaches the model it runs; a weight-shaping key is refused, at load and at run."""
+    from rtdenoise.app.bench import MethodSpec, method_problems
+    from rtdenoise.app.methods import run_method
+    from rtdenoise.errors import ConfigError
+    from rtdenoise.sequence import Sequence
+
+    ok = MethodSpec(name="a", method="neural", overrides={"emission_surface_motion": 1e9})
+    bad = MethodSpec(name="b", method="neural", overrides={"width": 8})
+    assert method_problems(0, ok) == []
+    (problem,) = method_problems(1, bad)
+    assert "methods.1(b).overrides: width" in problem and "emission_hold_clamp" in problem
+    seq = Sequence(conformance_dir / "room_x1")
+    frames, desc = run_method("neural", seq, overrides={"emission_surface_motion": 1e9})
+    assert desc["model_config"]["emission_surface_motion"] == 1e9
+    assert len([f for f in frames]) == seq.meta.frames
+    with pytest.raises(ConfigError, match="overrides width"):
+        run_method("neural", seq, overrides={"width": 8})

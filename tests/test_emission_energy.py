@@ -104,6 +104,23 @@ def test_a_sample_inside_an_output_pixel_replaces_its_held_emission():
     assert float(held[0, 0, 2, 3]) == 0.0 and float(held[0, 0, 3, 2]) == 0.0
 
 
+def test_a_held_emission_without_a_sample_inside_is_clamped_unless_the_clamp_is_off():
+    """A held lamp of 400 at output pixel (2, 2), no sample inside it this frame, and this frame's samples all on
+    the wall (0): the default clamps it to the 3x3 max (0); ``emission_hold_clamp: false`` keeps 400."""
+    emission, hit = torch.zeros(1, 3, 4, 4), torch.ones(1, 1, 4, 4)
+    jitter = torch.tensor([[0.25, 0.25]])  # every sample lands in an output pixel with odd coordinates
+    inside = samples_inside((8, 8), jitter, emission)
+    assert float(inside[0, 0, 2, 2]) == 0
+    now, _, index = reconstruct_at_output(emission, (8, 8), jitter)
+    sample = emission.flatten(2).gather(2, index.expand(1, 3, -1)).view(1, 3, 8, 8)
+    previous = torch.zeros(1, 3, 8, 8)
+    previous[..., 2, 2] = 400.0
+    args = (emission, hit, previous, torch.zeros(1, 2, 4, 4), torch.ones(1, 1, 8, 8), now, sample, inside, index,
+            (8, 8), size_ratio((8, 8), (4, 4), emission))
+    assert float(hold_emission(*args)[0, 0, 2, 2]) == 0.0
+    assert float(hold_emission(*args, clamp=False)[0, 0, 2, 2]) == pytest.approx(400.0)
+
+
 def test_pixels_around_a_small_emitter_follow_its_motion():
     """The emitter at (2, 2) moves by (3, 0) px, the wall by (1, 0): its 3x3 takes the emitter's, the rest the wall's."""
     emission = torch.zeros(1, 3, 6, 6)

@@ -1,12 +1,13 @@
 # Validation data (never trained or tuned on): one sequence per family with the parameters of val.yaml, each at
 # scale 1 and 2 (the two scales share one reference render). 16 frames (the light switches at frame 8) at 96x96
-# output, 256-spp references, reshade for A-SVGF. About 30 minutes on 2 busy cores; see docs/MODELS.md.
+# output, 256-spp references, reshade and gradient_samples (both A-SVGF gradient sources). About 30 minutes on 2 busy cores; see docs/MODELS.md.
 defaults:
   frames: 16
   output_size: [96, 96]
   spp: 1
   reference_spp: 256
   reshade: true
+  gradient_samples: true
   max_depth: 5
 sequences:
   - {name: diffuse_box_x1, family: diffuse_box, seed: 5000, scale: 1, params: {light: 9.0}}

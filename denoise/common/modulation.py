@@ -234,7 +234,8 @@ def box_min_max(x: Tensor, hit: Tensor) -> tuple[Tensor, Tensor]:
 
 
 def hold_emission(emission: Tensor, hit: Tensor, previous: Tensor, motion: Tensor, keep: Tensor, start: Tensor,
-                  sample: Tensor, inside: Tensor, index: Tensor, out_size: tuple[int, int], scale: Tensor) -> Tensor:
+                  sample: Tensor, inside: Tensor, index: Tensor, out_size: tuple[int, int], scale: Tensor,
+                  clamp: bool = True) -> Tensor:
     """The emission at output size (B, 3, Ho, Wo) held per output pixel (docs/DENOISERS.md "Emission of
     sub-pixel emitters at 2x"): the sample that falls inside the pixel replaces its history, which elsewhere is
     kept, read with the motion of the brightest emitter in the nearest sample's 3x3 (:func:`emitter_motion`) and
@@ -243,6 +244,7 @@ def hold_emission(emission: Tensor, hit: Tensor, previous: Tensor, motion: Tenso
     (B, 1, Ho, Wo) the history's confidence, ``start`` the fresh start where there is none; ``sample`` the nearest
     sample's emission at each output pixel and ``inside`` (B, 1, Ho, Wo) where it lies inside the pixel
     (:func:`samples_inside`); ``index`` the nearest sample's flat index (:func:`reconstruct_at_output`)).
+    ``clamp`` false: the kept history is not clamped (``emission_hold_clamp``).
 
     Blending a 1-spp frame into the history as the factors are (alpha ~0.1 of a weight ~0.34 on average) cannot
     keep an emitter smaller than an input pixel: every frame whose samples all miss it clamps its history to
@@ -251,9 +253,10 @@ def hold_emission(emission: Tensor, hit: Tensor, previous: Tensor, motion: Tenso
     """
     warped, _ = warp_previous_output(previous, _gather(emitter_motion(emission, hit, motion), index, out_size), scale,
                                      mode="bilinear")
-    # the box of every sample that ``start`` mixes (the background's colour too), so a static view is a fixed point
-    lo, hi = (_gather(t, index, out_size) for t in box_min_max(emission, torch.ones_like(hit)))
-    return lerp(lerp(start, torch.minimum(torch.maximum(warped, lo), hi), keep), sample, inside)
+    if clamp:  # the box of every sample that ``start`` mixes (the background's colour too): a static view is a fixed point
+        lo, hi = (_gather(t, index, out_size) for t in box_min_max(emission, torch.ones_like(hit)))
+        warped = torch.minimum(torch.maximum(warped, lo), hi)
+    return lerp(lerp(start, warped, keep), sample, inside)
 
 
 def emitter_motion(emission: Tensor, hit: Tensor, motion: Tensor) -> Tensor:
@@ -338,7 +341,7 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
                         hit: Tensor, eps: float, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
                         jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma,
                         history_ok: Tensor | None = None, illumination_jitter: Tensor | None = None,
-                        emission_hold: bool = False) -> tuple[Tensor, Tensor]:
+                        emission_hold: bool = False, emission_hold_clamp: bool = True) -> tuple[Tensor, Tensor]:
     """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
     docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
 
@@ -352,7 +355,7 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     illuminations' pixels sit (None: at this frame's samples, ``jitter``; zero: at the pixel centres).
     ``emission_hold``: on surfaces near a small emitter (at most ``HOLD_MAX_EMITTING`` emitting samples in the
     nearest sample's 3x3) the emission is held per output pixel (:func:`hold_emission`) instead of blended as
-    the factors are.
+    the factors are; ``emission_hold_clamp`` false: without this frame's 3x3 min/max clamp (:func:`hold_emission`).
     """
     zero = torch.zeros_like(color)
     cur = torch.cat([torch.where(hit > 0, f.clamp_min(eps), zero) for f in factors]
@@ -384,7 +387,7 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
         acc = prev + a * (now - prev)
         if emission_hold:
             held = hold_emission(cur[:, e], hit, previous[:, e].to(cur.dtype), m, keep, start[:, e], sample, inside,
-                                 index, out_size, scale)
+                                 index, out_size, scale, emission_hold_clamp)
             acc = torch.cat([acc[:, :c - 3], torch.where(small, held, acc[:, e])], 1)
         if history_ok is not None:
             acc, n = select_history(history_ok, acc, start), select_history(history_ok, n, weight)
@@ -427,7 +430,8 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
         return remodulate_at_output(filtered, factors, emission, color, hit, eps, previous, frame.motion, confidence,
                                    frame.jitter, size, params.factor_alpha, params.factor_box_sigma, history_ok,
                                    illumination_jitter=jitter,
-                                   emission_hold=bool(getattr(params, "emission_sample_hold", False)))
+                                   emission_hold=bool(getattr(params, "emission_sample_hold", False)),
+                                   emission_hold_clamp=bool(getattr(params, "emission_hold_clamp", True)))
     state = None
     if supersample:
         current = torch.cat(list(factors) + ([] if emission is None else [emission]), 1)

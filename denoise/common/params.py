@@ -60,6 +60,13 @@ def emission_sample_hold_setting():
                    "this project (docs/DENOISERS.md 'Emission of sub-pixel emitters at 2x')")
 
 
+def emission_hold_clamp_setting():
+    return setting(True, "with emission_sample_hold: an output pixel with no sample inside it this frame clamps its "
+                   "held emission to the 3x3 min/max of this frame's emission (false: keeps it until a sample lands "
+                   "inside; an emitter smaller than an input pixel keeps its energy, a switched-off or moved one "
+                   "lingers until then)", "this project (docs/DENOISERS.md 'Emission of sub-pixel emitters at 2x')")
+
+
 # the firefly clamp (denoise/common/firefly.py), measured on val 1x (docs/DENOISERS.md "Firefly clamp"): the
 # temporal filters' ratio with their history's bound, the spatial-only bilateral's a tighter one (it gains from it)
 FIREFLY_RATIO_TEMPORAL = 2.5
