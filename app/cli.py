@@ -1,4 +1,4 @@
-"""The one CLI: ``rtdenoise {render, validate, denoise, eval, train, tune, export, bench, info}``.
+"""The one CLI: ``rtdenoise {render, render-blender, import, validate, denoise, eval, train, tune, export, bench, info}``.
 
 Each subcommand is a module with ``add_arguments(parser)`` and ``run(args) -> int``; the stage that owns the work
 defines it (``rtdenoise.data_gen.cli`` for render, ``rtdenoise.training.cli`` for train, ...), the front-end the
@@ -19,6 +19,8 @@ import sys
 # subcommand -> (module implementing it, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
     "render": ("rtdenoise.data_gen.cli", "render noisy/reference sequences with Mitsuba 3 from a config"),
+    "render-blender": ("rtdenoise.data_gen.blender_render", "render a Blender animation with Cycles into a format-v1 sequence"),
+    "import": ("rtdenoise.data_gen.exr_import", "convert a folder of Cycles multilayer EXRs + a camera file into format v1"),
     "validate": ("rtdenoise.validate", "check a sequence folder against format v1; exit 1 on a problem"),
     "denoise": ("rtdenoise.app.methods", "run a denoiser (classical, neural or ONNX) over a sequence"),
     "eval": ("rtdenoise.evaluate", "score a denoiser output folder against a sequence's references"),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from rtdenoise.channels import REQUIRED_INPUT_CHANNELS
+from rtdenoise.channels import RENDERED_CHANNELS
 
 
 @dataclass(frozen=True)
@@ -33,7 +33,7 @@ class RenderSettings:
 
     @property
     def channels(self) -> list[str]:
-        return (list(REQUIRED_INPUT_CHANNELS) + (["reshade"] if self.reshade else [])
+        return (list(RENDERED_CHANNELS) + (["reshade"] if self.reshade else [])
                 + (["gradient_samples"] if self.gradient_samples else []))
 
     def frame_seed(self, t: int) -> int:

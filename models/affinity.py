@@ -57,6 +57,9 @@ from .blocks import ConvReLU, concat
 from .config import AffinityConfig
 
 CHANNELS = ("color", "albedo", "specular_albedo", "emission", "normal", "depth", "motion")
+# format-v1 optional G-buffers the network reads where a sequence has them (Cycles has no specular albedo): the
+# demodulation (denoise.common.modulation.demodulate) then divides by the diffuse albedo alone
+OPTIONAL_CHANNELS = ("specular_albedo",)
 GRADIENT_CHANNELS = ("reshade",)  # read when ``gradient_input`` (optional: lambda is 0 without it)
 CNN_INPUTS = 15  # log L 3, log H 3, c 1, 1/h 1, albedo 3, normal 3, depth 1 (+ lambda 1 with gradient_input)
 GUIDE = 5  # normal 3, depth 1, log luminance 1

@@ -10,7 +10,7 @@ import torch
 
 from rtdenoise.sequence import Sequence
 
-from .affinity import CHANNELS as AFFINITY_CHANNELS, GRADIENT_CHANNELS, AffinityDenoiser
+from .affinity import CHANNELS as AFFINITY_CHANNELS, GRADIENT_CHANNELS, OPTIONAL_CHANNELS as AFFINITY_OPTIONAL, AffinityDenoiser
 from .config import AffinityConfig, ModelConfig, model_config_of
 from .network import RecurrentDenoiser
 
@@ -28,16 +28,19 @@ def serves_scale(cfg: ModelConfig | AffinityConfig, scale: float) -> bool:
 
 
 def model_channels(cfg: ModelConfig | AffinityConfig) -> list[str]:
-    """The input channels a model reads (only these are loaded)."""
+    """The input channels a model needs (only these and :func:`optional_channels` are loaded)."""
     if isinstance(cfg, AffinityConfig):
-        return list(AFFINITY_CHANNELS)
+        return [c for c in AFFINITY_CHANNELS if c not in AFFINITY_OPTIONAL]
     base = ["color", "albedo", "emission", "depth", "motion"]
     return list(dict.fromkeys(base + [i for i in cfg.inputs if i != "jitter"]))
 
 
 def optional_channels(cfg: ModelConfig | AffinityConfig) -> list[str]:
-    """Channels a model reads where a sequence has them (the affinity network's ``reshade``: lambda 0 without)."""
-    return list(GRADIENT_CHANNELS) if isinstance(cfg, AffinityConfig) and cfg.gradient_input else []
+    """Channels a model reads where a sequence has them: the affinity network's ``specular_albedo`` (demodulation
+    by the diffuse albedo alone without it) and ``reshade`` (lambda 0 without)."""
+    if not isinstance(cfg, AffinityConfig):
+        return []
+    return list(AFFINITY_OPTIONAL) + (list(GRADIENT_CHANNELS) if cfg.gradient_input else [])
 
 
 def save_model(path: Path, model: RecurrentDenoiser | AffinityDenoiser, meta: dict | None = None) -> None:

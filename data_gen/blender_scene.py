@@ -1,0 +1,105 @@
+"""A small animated Blender scene built with ``bpy``: what the Blender tests render and docs/DATA.md shows.
+
+    python -m rtdenoise.data_gen.blender_scene demo.blend [--frames 4] [--size 48]
+
+A diffuse floor and back wall, a diffuse box (static), a glossy metal sphere moving across the floor, an emissive
+panel (the emitter, with a dim world behind it), and a camera that dollies and pans: every buffer of format v1
+that Cycles gives has something to show, and the static geometry lets a test check motion against the camera.
+Object pass indices are 1..N in the order built (``rtdenoise render-blender`` assigns its own).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _material(bpy, name: str, colour, roughness: float, metallic: float = 0.0, emission: float = 0.0):
+    m = bpy.data.materials.new(name)
+    m.use_nodes = True
+    bsdf = m.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*colour, 1.0)
+    bsdf.inputs["Roughness"].default_value = roughness
+    bsdf.inputs["Metallic"].default_value = metallic
+    if emission > 0:
+        bsdf.inputs["Emission Color"].default_value = (*colour, 1.0)
+        bsdf.inputs["Emission Strength"].default_value = emission
+    return m
+
+
+def build_demo_scene(frames: int = 4, size: tuple[int, int] = (48, 48)):
+    """Reset ``bpy`` to an empty scene and build the demo animation (frames 1..``frames``); returns the scene."""
+    import bpy
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.context.preferences.edit.keyframe_new_interpolation_type = "LINEAR"  # constant velocity between keys
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, frames
+    scene.render.resolution_x, scene.render.resolution_y = size
+    scene.render.resolution_percentage = 100
+    world = bpy.data.worlds.new("world")
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.05, 0.06, 0.08, 1.0)
+    scene.world = world
+
+    def add(obj, material, index):
+        obj.data.materials.append(material)
+        obj.pass_index = index
+        return obj
+
+    bpy.ops.mesh.primitive_plane_add(size=8.0, location=(0, 0, 0))
+    add(bpy.context.object, _material(bpy, "floor", (0.7, 0.7, 0.65), 1.0), 1).name = "floor"
+    bpy.ops.mesh.primitive_plane_add(size=8.0, location=(0, 3, 4), rotation=(1.5708, 0, 0))
+    add(bpy.context.object, _material(bpy, "wall", (0.6, 0.3, 0.2), 1.0), 2).name = "wall"
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=(-1.2, 0.8, 0.5), rotation=(0, 0, 0.5))
+    add(bpy.context.object, _material(bpy, "box", (0.2, 0.5, 0.7), 1.0), 3).name = "box"
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.6, location=(0.4, 0.2, 0.6), segments=32, ring_count=16)
+    sphere = add(bpy.context.object, _material(bpy, "metal", (0.9, 0.8, 0.6), 0.3, metallic=1.0), 4)
+    sphere.name = "sphere"
+    bpy.ops.object.shade_smooth()
+    bpy.ops.mesh.primitive_plane_add(size=1.2, location=(1.6, 2.9, 2.2), rotation=(1.5708, 0, 0))
+    add(bpy.context.object, _material(bpy, "lamp", (1.0, 0.9, 0.7), 1.0, emission=30.0), 5).name = "lamp"
+
+    cam_data = bpy.data.cameras.new("camera")
+    cam_data.lens, cam_data.sensor_width, cam_data.sensor_fit = 35.0, 36.0, "HORIZONTAL"
+    cam_data.clip_start, cam_data.clip_end = 0.1, 100.0
+    cam = bpy.data.objects.new("camera", cam_data)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    last = max(frames, 2)
+    for f, x, y in ((1, 0.0, -6.0), (last, 0.35, -5.6)):  # the sphere moves, the camera dollies in and pans
+        scene.frame_set(f)
+        sphere.location = (0.4 + 0.25 * (f - 1), 0.2, 0.6)
+        sphere.keyframe_insert("location")
+        cam.location = (x, y, 2.2)
+        cam.rotation_euler = (1.3, 0.0, 0.02 * (f - 1))
+        cam.keyframe_insert("location")
+        cam.keyframe_insert("rotation_euler")
+    scene.frame_set(1)
+    return scene
+
+
+def write_demo_blend(path: str | Path, frames: int = 4, size: tuple[int, int] = (48, 48)) -> Path:
+    """Build the demo scene and save it as a .blend file."""
+    import bpy
+
+    build_demo_scene(frames, size)
+    path = Path(path).resolve()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("out", type=Path, help="the .blend file to write")
+    p.add_argument("--frames", type=int, default=4)
+    p.add_argument("--size", type=int, nargs=2, default=(48, 48), metavar=("W", "H"))
+    a = p.parse_args(argv)
+    print(f"wrote {write_demo_blend(a.out, a.frames, tuple(a.size))}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
