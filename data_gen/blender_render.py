@@ -18,7 +18,9 @@ import argparse
 import logging
 import os
 import shutil
+import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 from rtdenoise.errors import ConfigError, FormatError
@@ -35,6 +37,30 @@ PASSES = ("use_pass_z", "use_pass_position", "use_pass_normal", "use_pass_vector
           "use_pass_transmission_direct", "use_pass_transmission_indirect", "use_pass_transmission_color",
           "use_pass_emit", "use_pass_environment")
 RENDERABLE = ("MESH", "CURVE", "SURFACE", "META", "FONT", "VOLUME", "POINTCLOUD", "CURVES")
+
+
+@contextmanager
+def quiet_stdout():
+    """Blender's renderer prints a progress line per tile and sample to the process's stdout (C level): send it
+    to /dev/null for the duration (its errors go to stderr and stay)."""
+    sys.stdout.flush()
+    saved, devnull = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    try:
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+
+
+def render_still(bpy, path: Path) -> float:
+    """Render the current frame to ``path`` (the scene's image settings); returns the seconds it took."""
+    bpy.context.scene.render.filepath = str(path)
+    t0 = time.perf_counter()
+    with quiet_stdout():
+        bpy.ops.render.render(write_still=True)
+    return time.perf_counter() - t0
 
 
 def _configure(scene) -> dict[str, int]:
@@ -111,7 +137,8 @@ def render_blender(blend: Path, out: Path, frames: tuple[int, int] | None = None
     import bpy
 
     try:
-        bpy.ops.wm.open_mainfile(filepath=str(blend.resolve()))
+        with quiet_stdout():
+            bpy.ops.wm.open_mainfile(filepath=str(blend.resolve()))
     except RuntimeError as e:
         raise FormatError(f"{blend}: Blender cannot open it ({str(e).strip().splitlines()[-1]})") from None
     scene = bpy.context.scene
@@ -143,19 +170,13 @@ def render_blender(blend: Path, out: Path, frames: tuple[int, int] | None = None
             scene.cycles.samples, scene.cycles.seed = spp, f
             scene.cycles.filter_width = INPUT_FILTER_WIDTH
             records.append(camera_record(scene, jitter))
-            scene.render.filepath = str(work / "input" / f"frame{f:04d}.exr")
-            t0 = time.perf_counter()
-            bpy.ops.render.render(write_still=True)
-            timings["input_s"].append(time.perf_counter() - t0)
+            timings["input_s"].append(render_still(bpy, work / "input" / f"frame{f:04d}.exr"))
             if reference_spp > 0:
                 scene.render.resolution_x, scene.render.resolution_y = out_size
                 scene.camera.data.shift_x = scene.camera.data.shift_y = 0.0
                 scene.cycles.samples, scene.cycles.seed = reference_spp, f + 0x5EED
                 scene.cycles.filter_width = REFERENCE_FILTER_WIDTH
-                scene.render.filepath = str(work / "reference" / f"frame{f:04d}.exr")
-                t0 = time.perf_counter()
-                bpy.ops.render.render(write_still=True)
-                timings["reference_s"].append(time.perf_counter() - t0)
+                timings["reference_s"].append(render_still(bpy, work / "reference" / f"frame{f:04d}.exr"))
         write_json(str(work / "cameras.json"), camera_file(records, size, f"blender {bpy.app.version_string} cycles", spp))
         result = import_sequence(
             work / "input", work / "cameras.json", out, work / "reference" if reference_spp > 0 else None, spp,

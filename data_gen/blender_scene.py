@@ -5,7 +5,7 @@
 A diffuse floor and back wall, a diffuse box (static), a glossy metal sphere moving across the floor, an emissive
 panel (the emitter, with a dim world behind it), and a camera that dollies and pans: every buffer of format v1
 that Cycles gives has something to show, and the static geometry lets a test check motion against the camera.
-Object pass indices are 1..N in the order built (``rtdenoise render-blender`` assigns its own).
+Object pass indices are 1..N in the order built (``rtdenoise render-blender`` assigns its own); Cycles at 1 spp.
 """
 
 from __future__ import annotations
@@ -17,7 +17,8 @@ from pathlib import Path
 
 def _material(bpy, name: str, colour, roughness: float, metallic: float = 0.0, emission: float = 0.0):
     m = bpy.data.materials.new(name)
-    m.use_nodes = True
+    if m.node_tree is None:  # Blender < 5.0 makes node trees on request (5.0 always, and deprecates use_nodes)
+        m.use_nodes = True
     bsdf = m.node_tree.nodes["Principled BSDF"]
     bsdf.inputs["Base Color"].default_value = (*colour, 1.0)
     bsdf.inputs["Roughness"].default_value = roughness
@@ -33,13 +34,15 @@ def build_demo_scene(frames: int = 4, size: tuple[int, int] = (48, 48)):
     import bpy
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
-    bpy.context.preferences.edit.keyframe_new_interpolation_type = "LINEAR"  # constant velocity between keys
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, frames
     scene.render.resolution_x, scene.render.resolution_y = size
     scene.render.resolution_percentage = 100
+    scene.render.engine = "CYCLES"
+    scene.cycles.samples = 1  # the noisy input of a real-time denoiser (render-blender sets its own --spp)
     world = bpy.data.worlds.new("world")
-    world.use_nodes = True
+    if world.node_tree is None:
+        world.use_nodes = True
     world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.05, 0.06, 0.08, 1.0)
     scene.world = world
 
@@ -67,12 +70,11 @@ def build_demo_scene(frames: int = 4, size: tuple[int, int] = (48, 48)):
     cam = bpy.data.objects.new("camera", cam_data)
     scene.collection.objects.link(cam)
     scene.camera = cam
-    last = max(frames, 2)
-    for f, x, y in ((1, 0.0, -6.0), (last, 0.35, -5.6)):  # the sphere moves, the camera dollies in and pans
+    for f in range(1, frames + 1):  # a key on every frame: the motion per frame is exact whatever the interpolation
         scene.frame_set(f)
-        sphere.location = (0.4 + 0.25 * (f - 1), 0.2, 0.6)
+        sphere.location = (0.4 + 0.25 * (f - 1), 0.2, 0.6)  # 0.25 per frame along x
         sphere.keyframe_insert("location")
-        cam.location = (x, y, 2.2)
+        cam.location = (0.12 * (f - 1), -6.0 + 0.13 * (f - 1), 2.2)  # dolly in, drift right, pan
         cam.rotation_euler = (1.3, 0.0, 0.02 * (f - 1))
         cam.keyframe_insert("location")
         cam.keyframe_insert("rotation_euler")

@@ -8,9 +8,11 @@ Conventions (measured on Cycles 5.0 renders; tests/test_blender.py checks each a
 - ``Denoising Normal`` is in camera space with +x right, +y up, +z forward: world = to_world (-x, y, z) (to_world in
   Mitsuba's convention, +x left). ``Normal`` (world space) fills pixels where it is 0 (a hit seen through a
   smooth mirror, whose denoising features are the reflected surface's, with none behind it).
-- ``Vector``'s first two components are the previous minus the current raster position in pixels, y up, of the
-  jittered cameras: format motion = (V.x, -V.y) + jitter(t-1) - jitter(t). Cycles writes 0 on background pixels;
-  there the motion is the ray direction's, from the camera alone (docs/FORMAT.md).
+- ``Vector``'s first two components are the previous minus the current raster position in pixels, y up:
+  format motion = (V.x, -V.y). Cycles projects the point's previous position (object and camera transforms of
+  t-1) with frame t's projection, lens shift included, so a per-frame jitter cancels and the result is already
+  the unjittered difference the format asks for (measured: adding jitter(t-1) - jitter(t) was off by exactly
+  that). Cycles writes 0 on background pixels; there the motion is the ray direction's, from the camera alone.
 - ``Depth`` is 1e10 on background (the hit mask); ``depth`` is the view z of ``Position`` (equal to Cycles' Depth
   to 4e-8 relative, and exactly the format's definition).
 - diffuse = (Diffuse Direct + Indirect) x Diffuse Color (+ Volume Direct + Indirect), specular = (Glossy Direct +
@@ -228,11 +230,10 @@ def channels_of_passes(passes: dict, cam: Cam, prev: Cam | None, size: tuple[int
         moved = camera_motion(position, hit, cam, prev, size)
         if "Vector" in passes:
             v = passes["Vector"]
-            jd = np.array(prev.jitter) - np.array(cam.jitter)
-            vec = np.stack([v[0] + jd[0], -v[1] + jd[1]])
+            vec = np.stack([v[0], -v[1]])  # no jitter term: both positions go through frame t's projection
             z_prev = prev.to_camera(position)[2]
             motion = np.where(hit[None], behind(vec, np.where(hit, z_prev, 1.0), size), moved)
-            src["motion"] = "Vector (x, -y) + jitter(t-1) - jitter(t); misses: camera"
+            src["motion"] = "Vector (x, -y); misses: camera"
         else:
             motion = moved
             src["motion"] = "camera only (no Vector pass: static geometry)"
