@@ -9,7 +9,8 @@ import platform
 
 import torch
 
-PACKAGES = ("torch", "kornia", "OpenEXR", "numpy", "mitsuba", "drjit", "onnxruntime", "onnx", "pydantic", "flip-evaluator", "pyoidn")
+PACKAGES = ("torch", "kornia", "OpenEXR", "numpy", "mitsuba", "drjit", "onnxruntime", "onnx", "pydantic", "flip-evaluator", "pyoidn",
+            "bpy")  # bpy: the dev and blender extras (render-blender)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

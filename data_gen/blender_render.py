@@ -81,6 +81,7 @@ def _configure(scene) -> dict[str, int]:
         for p in PASSES:
             setattr(vl, p, True)
         vl.cycles.denoising_store_passes = True  # Denoising Albedo, Denoising Normal
+        vl.cycles.use_pass_volume_direct = vl.cycles.use_pass_volume_indirect = True  # in Combined, so in the split
     s = scene.render.image_settings
     s.media_type = "MULTI_LAYER_IMAGE"
     s.file_format = "OPEN_EXR_MULTILAYER"

@@ -43,12 +43,13 @@ OFF_SCREEN_FACTOR = -2.0  # docs/FORMAT.md: motion with no previous projection i
 # writes), then other renderers' names for the same buffer (docs/DATA.md's table). A tuple is a sum of products.
 SOURCES: dict[str, list[tuple[str, object]]] = {
     "color": [("Combined", "Combined"), ("RGBA", "RGBA"), ("beauty", "beauty"), ("Beauty", "Beauty")],
-    "albedo": [("Denoising Albedo", "Denoising Albedo"), ("albedo", "albedo"), ("DiffCol", "DiffCol")],
+    "albedo": [("Denoising Albedo", "Denoising Albedo"), ("albedo", "albedo")],
     "normal": [("Denoising Normal", "camera"), ("Normal", "world"), ("N", "world")],
     "position": [("Position", "Position"), ("P", "P")],
     "object_id": [("Object Index", "Object Index"), ("IndexOB", "IndexOB"), ("ID", "ID")],
-    "hit": [("Depth", "Depth"), ("Z", "Z")],
     "motion": [("Vector", "cycles")],
+    # not a channel: the hit mask (where the camera ray met a surface), from the depth pass
+    "hit mask": [("Depth", "Depth"), ("Z", "Z")],
 }
 # the light passes: (sum of products of passes), each pass optional unless listed in REQUIRED_SPLIT
 DIFFUSE_TERMS = [("Diffuse Direct", "Diffuse Color"), ("Diffuse Indirect", "Diffuse Color"), ("Volume Direct",),
@@ -194,9 +195,9 @@ def channels_of_passes(passes: dict, cam: Cam, prev: Cam | None, size: tuple[int
     src = {}
     name, _, color = _first(passes, "color", path)
     src["color"] = name
-    name, _, zpass = _first(passes, "hit", path)
+    name, _, zpass = _first(passes, "hit mask", path)
     hit = np.isfinite(zpass[0]) & (zpass[0] > 0) & (zpass[0] < BACKGROUND_DEPTH)
-    src["hit"] = f"{name} < {BACKGROUND_DEPTH:g}"
+    src["hit mask"] = f"{name} < {BACKGROUND_DEPTH:g}"
     name, _, pos = _first(passes, "position", path)
     position = np.where(hit[None], pos[:3], 0.0)
     src["position"] = name
@@ -308,10 +309,10 @@ def import_sequence(exr_dir: Path, cameras: Path, out: Path, references: Path | 
     """Convert a folder of renderer EXRs (+ optional references at output size) and a camera file into a format-v1
     sequence at ``out`` (built as ``out.partial``, renamed when complete).
 
-    ``contents``: flags the caller knows (render-blender reads ``moving_objects``/``changing_lights`` from the
-    scene's animation); the rest are measured from the frames: ``specular``/``emission`` where those channels are
-    non-zero, ``moving_camera`` where cameras differ, ``moving_objects`` where the Vector pass differs from the
-    camera's motion by more than 0.05 px on a hit pixel."""
+    ``contents``: flags the caller knows to be true (render-blender reads ``moving_objects``/``changing_lights``
+    from the scene's animation), OR'ed with what the frames show: ``specular``/``emission`` where those channels
+    are non-zero, ``moving_camera`` where cameras differ, ``moving_objects`` where the Vector pass differs from the
+    camera's motion by more than 0.05 px on a hit pixel (``changing_lights``: the caller's word only)."""
     from rtdenoise.atomic import StagedFolder
     from rtdenoise.sequence import SCALES, SequenceWriter
 
@@ -353,7 +354,7 @@ def import_sequence(exr_dir: Path, cameras: Path, out: Path, references: Path | 
                 raise FormatError(f"{inputs[n]}: {fsize[0]}x{fsize[1]}, the first frame is {size[0]}x{size[1]}")
             prev = cams[t - 1] if t else None
             ch, src = channels_of_passes(passes, cams[t], prev, size, inputs[n])
-            sources = sources or src
+            sources = src  # the last frame's (frame 0 has no motion source)
             hit = ch["depth"][0] > 0
             flags["specular"] |= bool((ch["specular"][:, hit] > 0).any())
             flags["emission"] |= bool((ch["emission"] > 0).any())
@@ -370,14 +371,15 @@ def import_sequence(exr_dir: Path, cameras: Path, out: Path, references: Path | 
                                                                           dtype=np.float32)})
         out_size = out_size or size
         scale = out_size[0] / size[0]
-        scale = min(SCALES, key=lambda s: abs(s - scale)) if abs(min(SCALES, key=lambda s: abs(s - scale)) - scale) < 0.02 else scale
+        nearest = min(SCALES, key=lambda s: abs(s - scale))  # round(64 x 1.3) / 64 is 1.297: the scale it was rendered at
+        scale = nearest if abs(nearest - scale) < 0.02 else scale
         moving_camera = any(not np.array_equal(cams[0].to_world, c.to_world) or cams[0].fov_x != c.fov_x for c in cams[1:])
         measured = {**flags, "moving_camera": moving_camera, "changing_lights": False}
         meta = {
             "format": FORMAT_NAME, "version": FORMAT_VERSION, "frames": len(numbers), "input_size": list(size),
             "output_size": list(out_size), "scale": float(scale), "spp": spp,
             "reference_spp": int(reference_spp) if refs else 0, "channels": list(CHANNELS),
-            "contents": {**measured, **(contents or {})},
+            "contents": {k: v or bool((contents or {}).get(k, False)) for k, v in measured.items()},
             "per_frame": [{"camera": by_frame[n]["camera"], "jitter": by_frame[n]["jitter"], "seed": int(by_frame[n]["seed"]),
                            "time": float(by_frame[n]["time"])} for n in numbers],
             "scene": {"producer": "rtdenoise.data_gen.exr_import", "renderer": cam_data.get("producer"),
@@ -404,11 +406,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    "file's `samples`, else 1)")
     p.add_argument("--frames", type=parse_frames, default=None, metavar="A-B", help="only these frame numbers")
     p.add_argument("--layer", default=None, help="view layer to read (default: the only one in the files)")
+    p.add_argument("--changing-lights", action="store_true", help="lights or materials change over the frames "
+                   "(contents.changing_lights: the passes cannot show it)")
     p.add_argument("--overwrite", action="store_true", help="replace a non-empty --out")
 
 
 def run(args: argparse.Namespace) -> int:
     r = import_sequence(args.exr_dir, args.cameras, args.out, args.references, args.spp, args.reference_spp,
-                        args.frames, args.layer, overwrite=args.overwrite)
+                        args.frames, args.layer, contents={"changing_lights": args.changing_lights},
+                        overwrite=args.overwrite)
     print(f"imported {r.frames} frames -> {r.path} (check it: rtdenoise validate {r.path})")
     return 0
