@@ -151,6 +151,14 @@ def test_every_method_denoises_the_blender_sequence(blender_seq, method):
     assert got > noisy + 1.0, (method, got, noisy)
 
 
+def test_render_blender_at_scale_2_writes_references_at_twice_the_size(blend, tmp_path):
+    r = _cli("render-blender", blend, "--out", tmp_path / "x2", "--frames", "1-2", "--scale", "2", "--reference-spp", "8")
+    assert r.returncode == 0, r.stderr
+    seq = Sequence(tmp_path / "x2")
+    assert seq.meta.input_size == SIZE and seq.meta.output_size == (96, 96) and seq.meta.scale == 2.0 and len(seq) == 2
+    assert validate_sequence(seq.path).ok and seq.reference(1).color.shape == (1, 3, 96, 96)
+
+
 def test_render_blender_refuses_what_it_cannot_render_in_one_line(tmp_path):
     r = _cli("render-blender", tmp_path / "none.blend", "--out", tmp_path / "seq")
     assert r.returncode == 1 and "none.blend: no such .blend file" in r.stderr and "Traceback" not in r.stderr
