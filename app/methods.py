@@ -165,7 +165,7 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
         return _timed(seq.frames(channels=sess.frame_inputs), onnx_step), {"model": str(model), "runtime": "onnxruntime",
                                                                           "onnx_metadata": sess.meta}
     if method == "neural":
-        from rtdenoise.models.infer import load_model, model_channels, optional_channels
+        from rtdenoise.models.infer import load_model, sequence_channels
 
         path = shipped_model(model) if model else default_model_path(seq.meta.scale)
         if model and not path.exists():
@@ -185,7 +185,7 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
             out, state["s"] = net(f, state["s"], size)
             return out
 
-        channels = model_channels(net.cfg) + [c for c in optional_channels(net.cfg) if seq.has(c)]
+        channels = sequence_channels(net.cfg, seq)
         return _timed(seq.frames(channels=channels), step), {"model": str(path), "model_config": net.cfg.model_dump()}
     if method in OIDN:
         from rtdenoise.models.oidn import CHANNELS, oidn_denoise

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import torch
 
-from rtdenoise.models.infer import load_model, model_channels
+from rtdenoise.models.infer import load_model, sequence_channels
 from rtdenoise.sequence import Sequence
 
 BLOCKS = ("lr_enc", "enc1", "enc2", "enc3", "dec2", "dec1", "head")
@@ -31,7 +31,7 @@ def main() -> None:
         getattr(net, name).register_forward_hook(lambda m, i, o, name=name: seen.__setitem__(name, o.detach()))
     state = None
     with torch.no_grad():
-        for f in seq.frames(channels=model_channels(net.cfg)):
+        for f in seq.frames(channels=sequence_channels(net.cfg, seq)):
             _, state = net(f, state, seq.meta.output_size)
             if f.index == a.frame:
                 break

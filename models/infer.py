@@ -43,6 +43,11 @@ def optional_channels(cfg: ModelConfig | AffinityConfig) -> list[str]:
     return list(AFFINITY_OPTIONAL) + (list(GRADIENT_CHANNELS) if cfg.gradient_input else [])
 
 
+def sequence_channels(cfg: ModelConfig | AffinityConfig, seq: Sequence) -> list[str]:
+    """What a model loads from ``seq``: :func:`model_channels` and those of :func:`optional_channels` it has."""
+    return model_channels(cfg) + [c for c in optional_channels(cfg) if seq.has(c)]
+
+
 def save_model(path: Path, model: RecurrentDenoiser | AffinityDenoiser, meta: dict | None = None) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -80,7 +85,6 @@ def run_sequence(model: RecurrentDenoiser | AffinityDenoiser, seq: Sequence, dev
     if not serves_scale(model.cfg, seq.meta.scale):
         raise ValueError(f"{seq.path}: sequence scale {seq.meta.scale}, model scale {model.cfg.scale}")
     state = None
-    channels = model_channels(model.cfg) + [c for c in optional_channels(model.cfg) if seq.has(c)]
-    for f in seq.frames(channels=channels):
+    for f in seq.frames(channels=sequence_channels(model.cfg, seq)):
         out, state = model(f.to(device), state, seq.meta.output_size)
         yield out.float().cpu()

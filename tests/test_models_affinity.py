@@ -15,7 +15,7 @@ from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.metrics import psnr
 from rtdenoise.models.affinity import AffinityDenoiser, AffinityState, macs_per_output_pixel
 from rtdenoise.models.config import AffinityConfig
-from rtdenoise.models.infer import load_model, model_channels, save_model
+from rtdenoise.models.infer import load_model, save_model, sequence_channels
 from rtdenoise.sequence import Sequence
 
 pytestmark = pytest.mark.usefixtures("one_thread")
@@ -29,7 +29,7 @@ def model():
 
 def _run(m, seq: Sequence | None, frames=None):
     state, outs = None, []
-    for f in frames if frames is not None else seq.frames(channels=model_channels(m.cfg)):
+    for f in frames if frames is not None else seq.frames(channels=sequence_channels(m.cfg, seq)):
         with torch.no_grad():
             y, state = m(f, state, None if seq is None else seq.meta.output_size)
         outs.append(y)
@@ -224,7 +224,7 @@ def test_gradient_input_without_reshade_computes_exactly_what_the_init_model_com
 def test_gradient_input_follows_a_light_switch_that_plain_reprojection_lags(model, render_sequence):
     """The switch at frame 2 of a light_switch render: A-SVGF's lambda drops the stale history there."""
     seq = Sequence(render_sequence("light_switch", frames=6, output_size=(32, 32), reshade=True))
-    frames = list(seq.frames(channels=model_channels(model.cfg) + ["reshade"]))
+    frames = list(seq.frames(channels=list(dict.fromkeys(sequence_channels(model.cfg, seq) + ["reshade"]))))
     grad = _with_gradients(model)
     after = slice(2, 6)
     refs = [seq.reference(i).color for i in range(len(frames))]

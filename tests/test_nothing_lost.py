@@ -59,17 +59,20 @@ def kill_during(args, started, window_s: float, seed: int) -> bool:
     return p.returncode == -signal.SIGKILL
 
 
-def kill_before_done(args, started, final: Path, work_s: float, seed: int, attempts: int = 4) -> None:
+def kill_before_done(args, started, final: Path, work_s: float, seed: int, attempts: int = 4,
+                     reset: Path | None = None) -> None:
     """:func:`kill_during` within the first 0.8 ``work_s`` (the uninterrupted run's seconds from ``started`` to its
     end) until a kill lands before ``final`` appears: a loaded machine may finish sooner than the clean run did,
-    and a kill after the rename tests nothing. Each try halves the window; a finished try's output is removed."""
+    and a kill after the rename tests nothing. Each try halves the window; a finished try's output (``reset``,
+    default ``final``) is removed."""
     window = 0.8 * work_s
+    reset = final if reset is None else reset
     for i in range(attempts):
         if kill_during(args, started, window, seed + 100 * i) and not final.exists():
             return
-        if final.is_dir():
-            shutil.rmtree(final)
-        final.unlink(missing_ok=True)
+        if reset.is_dir():
+            shutil.rmtree(reset)
+        reset.unlink(missing_ok=True)
         window /= 2
     pytest.fail(f"{attempts} kills of {' '.join(map(str, args))} all came after {final.name} appeared")
 
@@ -104,10 +107,13 @@ def folder_files(root: Path) -> dict:
 def test_render_killed_and_rerun_equals_an_uninterrupted_render(tmp_path):
     cfg = tmp_path / "r.yaml"
     cfg.write_text(RENDER)
-    run("render", cfg, "--out", tmp_path / "clean", "--no-progress")
+    clean = tmp_path / "clean"
+    work_s = run("render", cfg, "--out", clean, "--no-progress",
+                 started=lambda: (clean / "a_x1" / "input" / "0000.exr").exists())
     out = tmp_path / "killed"
-    assert kill_during(["render", cfg, "--out", out, "--no-progress"],
-                       lambda: (out / "a_x1" / "input" / "0000.exr").exists(), 1.5, seed=1)
+    kill_before_done(["render", cfg, "--out", out, "--no-progress"],
+                     lambda: (out / "a_x1" / "input" / "0000.exr").exists(), out / "b_x2" / "sequence.json", work_s,
+                     seed=1, reset=out)
     for f in out.rglob("[0-9][0-9][0-9][0-9].exr"):  # whatever is under a final name is a whole frame
         assert exr_info(f)[0] in ((16, 16), (8, 8)) and "color" in exr_contents(f)
     for name in ("a_x1", "b_x2"):  # a sequence.json (written as each sequence completes) only beside all its frames
