@@ -15,7 +15,9 @@ The callers scale ``ratio`` by the declared samples per pixel: a converged rende
 The temporal filters raise the bound to their reprojected history's mean + ``firefly_sigma`` std where that is
 higher (:func:`history_bound`): a sample the pixel's own past makes plausible is kept, which is most of what the
 clamp would otherwise cost them (docs/DENOISERS.md "Firefly clamp"). Both bounds are products and maxima of tensor
-knobs, so tuning reaches them; ``ratio`` 1e6 is off in practice.
+knobs, so tuning reaches them. ``ratio`` 1e6 does not turn it off where a pixel's neighbours are black (1e6 x 0):
+in rooms lit by sparse 1-spp samples (the real-scene split's dining-room and classroom) it clips the light itself
+(docs/DENOISERS.md "Firefly clamp", last paragraph).
 """
 
 from __future__ import annotations
