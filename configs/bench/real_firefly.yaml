@@ -1,5 +1,5 @@
-# The filters on the sparse-lit real scenes with the firefly clamp's ratio raised to 1e6 (docs/DENOISERS.md
-# "Firefly clamp": 1e6 x a neighbour bound of 0 still clips). Beside configs/bench/real_scenes.yaml's default rows.
+# The filters on the sparse-lit real scenes with the firefly clamp off (ratio 1e6; docs/DENOISERS.md "Firefly clamp"),
+# beside configs/bench/real_scenes.yaml's default rows: what the clamp costs where light arrives as sparse samples.
 #   rtdenoise bench configs/bench/real_firefly.yaml --out out/bench_real_firefly
 sequences: [out/data/real_scenes/dining-room_x1, out/data/real_scenes/dining-room_x2, out/data/real_scenes/classroom_x1,
             out/data/real_scenes/classroom_x2, out/data/real_scenes/kitchen_x1]

@@ -15,9 +15,13 @@ The callers scale ``ratio`` by the declared samples per pixel: a converged rende
 The temporal filters raise the bound to their reprojected history's mean + ``firefly_sigma`` std where that is
 higher (:func:`history_bound`): a sample the pixel's own past makes plausible is kept, which is most of what the
 clamp would otherwise cost them (docs/DENOISERS.md "Firefly clamp"). Both bounds are products and maxima of tensor
-knobs, so tuning reaches them. ``ratio`` 1e6 does not turn it off where a pixel's neighbours are black (1e6 x 0):
-in rooms lit by sparse 1-spp samples (the real-scene split's dining-room and classroom) it clips the light itself
-(docs/DENOISERS.md "Firefly clamp", last paragraph).
+knobs, so tuning reaches them. Where most of a pixel's neighbours are black (fewer than ``SPARSE_LIT`` of the 24 lit: a room lit by sparse 1-spp
+samples, 14-18 % of the pixels lit in the real-scene split's dining-room and classroom), the neighbours say nothing
+about a lit sample: the third brightest is 0 and the bound clipped the light itself (SVGF kept 0.66 of the
+dining-room's energy). There the bound is at least ``ratio`` x ``SPARSE_MEAN`` x the frame's mean luminance after the
+neighbour clamp (robust: the fireflies the neighbour clamp removed do not raise it), so a sample of plausible
+magnitude for its frame is kept and a 1e6 one is still cut to a few tens of the mean. ``ratio`` 1e6 turns the
+clamp off everywhere (docs/DENOISERS.md "Firefly clamp").
 """
 
 from __future__ import annotations
@@ -31,15 +35,31 @@ from .taps import Padded
 
 RADIUS = 2  # the 5x5 neighbourhood
 RANK = 3  # its third brightest: two more fireflies nearby do not keep a third (20 per 64x64 frame: 0.3 per 5x5)
+# A neighbourhood is sparse below this lit (luminance > 0) share of its 24 neighbours; there a sample is kept up to
+# ratio x SPARSE_MEAN x the frame's robust mean. Measured (SVGF, real-scene dining-room / classroom 1x and val
+# glossy_gallery / small_lights 1x; docs/DENOISERS.md "Firefly clamp"): energy 0.66 / 0.81 -> 0.99 / 1.00, the
+# dense val scenes unchanged; a share of 0.75 or a frame-wide floor without the test cost glossy_gallery 0.04-0.28 dB
+# and let the bilateral spread 20 injected 1e6 fireflies over 18 % of a 64x64 frame.
+SPARSE_LIT = 0.5
+SPARSE_MEAN = 32.0
 
 
-def neighbour_bound(lum: Tensor) -> Tensor:
-    """The ``RANK``-th largest of the 24 neighbours (5x5, the centre excluded) of each pixel of ``lum``
-    (B, 1, H, W) (zeros outside the image)."""
+def neighbour_taps(lum: Tensor) -> Tensor:
+    """The 24 neighbours (5x5, the centre excluded) of each pixel of ``lum`` (B, 1, H, W) stacked as (B, 24, H, W)
+    (zeros outside the image)."""
     p = Padded(lum, RADIUS)
-    taps = torch.cat([p.tap(i, j) for j in range(-RADIUS, RADIUS + 1) for i in range(-RADIUS, RADIUS + 1)
+    return torch.cat([p.tap(i, j) for j in range(-RADIUS, RADIUS + 1) for i in range(-RADIUS, RADIUS + 1)
                       if i or j], 1)
-    return taps.topk(RANK, dim=1).values[:, RANK - 1:RANK]
+
+
+def sparse_floor(lum: Tensor, taps: Tensor, local_bound: Tensor, hit: Tensor) -> Tensor:
+    """``SPARSE_MEAN`` x the mean surface luminance of the frame clipped to ``local_bound`` (per batch item), where
+    fewer than ``SPARSE_LIT`` of the pixel's 24 neighbours ``taps`` are lit, else 0."""
+    # summed in float32: a 720p frame's sum overflows fp16
+    clipped = (torch.minimum(lum, local_bound) * hit).float()
+    mean = (clipped.sum((2, 3), keepdim=True) / hit.float().sum((2, 3), keepdim=True).clamp_min(1.0)).to(lum.dtype)
+    lit = (taps > 0).to(lum.dtype).mean(1, keepdim=True)
+    return torch.where(lit < SPARSE_LIT, SPARSE_MEAN * mean, torch.zeros_like(lum))
 
 
 def history_bound(moments: Tensor, confidence: Tensor, sigma_scale: Tensor | float) -> Tensor:
@@ -52,17 +72,21 @@ def history_bound(moments: Tensor, confidence: Tensor, sigma_scale: Tensor | flo
 
 def clamp_fireflies(signal: Tensor, hit: Tensor, ratio: Tensor | float, floor: Tensor | None = None) -> Tensor:
     """``signal`` (B, 3, H, W), radiance >= 0, with each surface pixel's luminance limited to ``ratio`` x the
-    third brightest of its 24 surface neighbours (module docstring), or to ``floor`` (B, 1, H, W) where that is
-    higher (a temporal filter's :func:`history_bound`: a sample its own history makes plausible is kept, so
-    a small light's sparse bright samples still converge). Background (``hit`` 0) is left as it is.
+    third brightest of its 24 surface neighbours, or ``ratio`` x ``SPARSE_MEAN`` x the frame's robust mean where
+    the neighbours are mostly black (module docstring), or to ``floor`` (B, 1, H, W) where that is higher (a
+    temporal filter's :func:`history_bound`: a sample its own history makes plausible is kept, so a small light's
+    sparse bright samples still converge). Background (``hit`` 0) is left as it is.
 
     >>> x = torch.ones(1, 3, 7, 7); x[..., 3, 3] = 1e6
     >>> float(clamp_fireflies(x, torch.ones(1, 1, 7, 7), 4.0)[0, 0, 3, 3])
     4.0
     """
     lum = luminance(signal) * hit
+    taps = neighbour_taps(lum)
     # a tensor knob is cast, not wrapped: torch.as_tensor would be a constant in a traced (ONNX) graph
-    bound = (ratio.to(signal.dtype) if isinstance(ratio, Tensor) else ratio) * neighbour_bound(lum)
+    r = ratio.to(signal.dtype) if isinstance(ratio, Tensor) else ratio
+    local = r * taps.topk(RANK, dim=1).values[:, RANK - 1:RANK]
+    bound = torch.maximum(local, r * sparse_floor(lum, taps, local, hit))
     if floor is not None:
         bound = torch.maximum(bound, floor.to(bound.dtype))
     scale = torch.where((lum > bound) & (hit > 0), bound / lum.clamp_min(1e-30), torch.ones_like(lum))
