@@ -185,7 +185,7 @@ class FilterStep(nn.Module):
         self.method, self.bake, self.scale = method, bake, int(scale)
         self.impl = method_module(method)
         self.graph = self.impl.GRAPH_INPUTS
-        self.frames = list(self.graph.frame)
+        self.frames = list(self.graph.frame_for(params))
         self.extra = ["frame_index"] if self.graph.frame_index else []
         self.knobs = list(params.knob_names())
         self.settings = {k: getattr(params, k) for k in params.setting_names()}
@@ -391,7 +391,7 @@ def _export_filter(method: str, out: str | Path, params=None, bake: bool = False
         "scale": str(step.scale),
         "inputs": json.dumps(step.input_names()),
         "frame_inputs": json.dumps(step.frames + list(CAMERA_INPUTS) + step.extra),
-        "optional_inputs": json.dumps(list(impl.GRAPH_INPUTS.optional)),
+        "optional_inputs": json.dumps(list(impl.GRAPH_INPUTS.optional_for(p))),
         "params_as_inputs": "false" if bake else "true",
         "knobs": json.dumps(knob_meta),
         "settings": json.dumps({k: v for k, v in p.to_dict().items() if k not in step.knobs}),

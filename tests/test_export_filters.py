@@ -40,6 +40,13 @@ MOVED = {"svgf": {"sigma_l": 100.0, "sigma_n": 8.0, "alpha_color": 0.8},
          "asvgf": {"sigma_n": 8.0, "history_shrink_power": 0.0, "gradient_tolerance": 2.0},
          "relax": {"phi_luminance_diffuse": 20.0, "lobe_angle_fraction": 0.9, "normal_tolerance": 1.0}}
 RENDER_SIZES = [(24, 20), (32, 28)]
+# the conformance room (an independent renderer) carries reshade, not gradient_samples: A-SVGF's graph for it is the
+# reshade one; the default (gradient_samples) graph is checked on project renders that have them
+ROOM = {"asvgf": {"forward_gradients": False}}
+
+
+def room_params(method: str):
+    return resolve_params(method).replace(**ROOM.get(method, {}))
 
 
 @pytest.fixture(autouse=True)
@@ -112,7 +119,9 @@ def asvgf_level_counts(seq_dir: Path) -> set[int]:
 def test_filter_onnx_matches_torch_over_8_frames_at_two_resolutions(method, exported, render_sequence):
     path = exported(method)
     for size in RENDER_SIZES:
-        seq = render_sequence("smoke", frames=8, output_size=size, scale=1, reshade=True)
+        seq = render_sequence("smoke", frames=8, output_size=size, scale=1, reshade=True, gradient_samples=True)
+        if method == "asvgf":  # the default graph reads the forward-projected samples, not reshade
+            assert "gradient_samples" in Denoiser(method).channels(Sequence(seq))
         contents = Sequence(seq).meta.contents
         assert contents.specular and contents.moving_camera  # ReLAX's specular path with virtual motion runs
         errs = parity(method, path, seq)
@@ -130,7 +139,8 @@ def test_filter_onnx_at_2x_matches_torch_with_output_size_factors(method, export
     meta = {p.key: p.value for p in onnx.load(str(path)).metadata_props}
     assert meta["scale"] == "2" and json.loads(meta["state_layout"])["prev_factors"]["shape"][2:] == ["Ho", "Wo"]
     for w, h in RENDER_SIZES:
-        seq = render_sequence("smoke", frames=8, output_size=(2 * w, 2 * h), scale=2, reshade=True)
+        seq = render_sequence("smoke", frames=8, output_size=(2 * w, 2 * h), scale=2, reshade=True,
+                              gradient_samples=True)
         assert tuple(Sequence(seq).meta.input_size) == (w, h)
         errs = parity(method, path, seq)
         assert len(errs) == 8 and max(errs) <= 1e-4, (method, (w, h), errs)
@@ -158,15 +168,33 @@ def test_filter_onnx_matches_torch_on_the_conformance_sequence(method, exported,
         assert "reshade" in names  # the antilag path is exercised
     if method == "relax":
         assert {"specular", "specular_hitdist", "roughness"} <= set(names)
-    errs = parity(method, exported(method), conformance_dir / "room_x1")
+    errs = parity(method, exported(method, **ROOM.get(method, {})), conformance_dir / "room_x1",
+                  params=room_params(method))
     assert max(errs) <= 1e-4, errs
 
 
+@pytest.mark.slow
+def test_asvgf_graph_fed_no_gradient_samples_equals_the_torch_step_without_gradients(exported, render_sequence):
+    """gradient_samples is optional: an engine without them feeds zeros (no sample landed: lambda 0 everywhere),
+    which is the torch step given neither gradient_samples nor reshade (no antilag)."""
+    seq = Sequence(render_sequence("smoke", frames=8, output_size=RENDER_SIZES[0], scale=1, reshade=True,
+                                   gradient_samples=True))
+    names = [n for n in Denoiser("asvgf").channels(seq) if n not in ("gradient_samples", "reshade")]
+    impl, p = method_module("asvgf"), resolve_params("asvgf")
+    state, ref = None, []
+    for f in seq.frames(channels=names, finite_gbuffers=False):
+        out, state = impl.step(f, state, p)
+        ref.append(tonemap(out))
+    got = run_onnx(exported("asvgf"), seq, names)
+    errs = [(g - r).abs().max().item() for g, r in zip(got, ref)]
+    assert len(errs) == 8 and max(errs) <= 1e-4, errs
+
+
 def test_asvgf_fixed_levels_still_export(exported, conformance_dir):
-    path = exported("asvgf", adaptive_levels=False)
+    path = exported("asvgf", adaptive_levels=False, **ROOM["asvgf"])
     meta = {p.key: p.value for p in onnx.load(str(path)).metadata_props}
     assert meta["exported_as"].startswith("adaptive_levels=false")
-    errs = parity("asvgf", path, conformance_dir / "room_x1", params=resolve_params("asvgf").replace(adaptive_levels=False))
+    errs = parity("asvgf", path, conformance_dir / "room_x1", params=room_params("asvgf").replace(adaptive_levels=False))
     assert max(errs) <= 1e-4, errs
 
 
@@ -245,6 +273,11 @@ def test_filter_graph_passes_full_check_and_documents_its_state(method, exported
         assert knobs["sigma_l"]["range"] == [0.1, 200.0] and settings["levels"] == 4
     if method == "asvgf":
         assert settings["adaptive_levels"] is True and meta["exported_as"].startswith("adaptive_levels=true")
+        # the gradients come from the forward-projected samples: no re-rendered previous frame is needed
+        assert "gradient_samples" in inputs and "reshade" not in inputs
+        assert "gradient_samples" in json.loads(meta["optional_inputs"])
+        reshade_graph = onnx.load(str(exported(method, **ROOM[method])))
+        assert "reshade" in {i.name for i in reshade_graph.graph.input}
     if method == "relax":
         assert layout["prev_diffuse"]["shape"] == ["B", 9, "H", "W"] and "prev_specular" in layout
         assert "frame_index" in inputs and meta["frame_index"] and settings["atrous_iterations"] == 5
@@ -255,13 +288,13 @@ def test_filter_graph_passes_full_check_and_documents_its_state(method, exported
 def test_params_as_inputs_change_the_output_without_reexport(method, exported, conformance_dir):
     seq = Sequence(conformance_dir / "room_x1")
     names = Denoiser(method).channels(seq)
-    path = exported(method)
+    path = exported(method, **ROOM.get(method, {}))
     base = run_onnx(path, seq, names)[-1]
     for k, v in MOVED[method].items():
         assert (run_onnx(path, seq, names, **{k: v})[-1] - base).abs().max() > 1e-2, k
     # and a changed input equals the torch step with that value
     k, v = next(iter(MOVED[method].items()))
-    errs = parity(method, path, conformance_dir / "room_x1", **{k: v})
+    errs = parity(method, path, conformance_dir / "room_x1", params=room_params(method), **{k: v})
     assert max(errs) <= 1e-4, (k, errs)
     with pytest.raises(ValueError):
         OnnxStep(path).set_params(**{k: 1e4})  # outside its range
@@ -335,6 +368,8 @@ frame.update({{'normal': np.broadcast_to([[[[0.0]], [[0.0]], [[-1.0]]]], (1, 3, 
               'camera_to_world': np.eye(4)[None], 'fov_x': np.array([50.0])}})
 if 'reshade' in frame:
     frame['reshade'] = frame['color']  # a static scene: A-SVGF's gradients are 0 and keep the history
+if 'gradient_samples' in frame:
+    frame['gradient_samples'] = np.zeros_like(frame['gradient_samples'])  # no gradient sample: lambda 0
 for _ in range(3):
     y = rt.step(frame, np.zeros((1, 2)), (w, h))
 assert y.shape == (1, 3, h, w) and np.isfinite(y).all()
@@ -351,7 +386,7 @@ def extreme_frame(rt: OnnxStep, h: int = 12, w: int = 16) -> dict[str, np.ndarra
     frame.update(depth=np.ones((1, 1, h, w)), position=np.zeros((1, 3, h, w)), motion=np.zeros((1, 2, h, w)),
                  normal=np.broadcast_to(np.array([0.0, 0.0, 1.0]).reshape(1, 3, 1, 1), (1, 3, h, w)).copy(),
                  camera_to_world=np.eye(4)[None], fov_x=np.array([50.0]))
-    for n in ("color", "diffuse", "specular", "reshade"):
+    for n in ("color", "diffuse", "specular", "reshade", "gradient_samples"):
         if n in frame:
             frame[n][0, :, 3, 3] = 1e6
             frame[n][0, 0, 5, 5] = np.nan
@@ -364,11 +399,11 @@ def extreme_frame(rt: OnnxStep, h: int = 12, w: int = 16) -> dict[str, np.ndarra
 
 @pytest.mark.parametrize("method", METHODS)
 def test_fp16_filter_export_is_close_and_finite_at_extremes(method, exported, conformance_dir):
-    p = exported(method, fp16=True)
-    errs = parity(method, p, conformance_dir / "room_x1")
+    p = exported(method, fp16=True, **ROOM.get(method, {}))
+    errs = parity(method, p, conformance_dir / "room_x1", params=room_params(method))
     assert max(errs) < FP16_TOLERANCE, errs
     seq = Sequence(conformance_dir / "room_x1")
-    den = Denoiser(method, resolve_params(method))
+    den = Denoiser(method, room_params(method))
     ref16 = [tonemap(o.float()) for _, o, _ in den.run_sequence(seq, dtype=torch.float16)]
     got = run_onnx(p, seq, den.channels(seq))
     assert max((g - r).abs().max().item() for g, r in zip(got, ref16)) < FP16_PARITY

@@ -18,6 +18,12 @@ def _exported_as(params) -> dict[str, str]:
         "adaptive_levels=false: every surface pixel gets `levels` a-trous levels")}
 
 
-# SVGF's graph inputs and the re-shaded previous samples (the gradients)
-GRAPH_INPUTS = dataclasses.replace(_SVGF_INPUTS, frame=_SVGF_INPUTS.frame + ("reshade",), describe=_exported_as)
+def _gradient_inputs(params) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The temporal gradients' buffer: ``gradient_samples`` (forward_gradients, the default; optional: zeros mean no
+    gradient sample this frame, lambda 0, as the torch step without them), else ``reshade`` (required)."""
+    return (("gradient_samples",), ("gradient_samples",)) if params.forward_gradients else (("reshade",), ())
+
+
+# SVGF's graph inputs and the gradients' buffer
+GRAPH_INPUTS = dataclasses.replace(_SVGF_INPUTS, describe=_exported_as, extra=_gradient_inputs)
 __all__ = ["NAME", "Params", "State", "channels", "step", "GRAPH_INPUTS"]

@@ -75,7 +75,8 @@ class GraphInputs:
     ``frame``: the frame buffers (format-v1 names), always inputs; ``optional``: those an engine may feed as zeros
     (the result then equals the torch step without them); ``frame_index``: the step reads ``Frame.index``;
     ``normalisation``: how it demodulates (metadata); ``torch_export``: why the torch.export path is refused
-    (None: allowed); ``describe(params)``: more metadata for a params object."""
+    (None: allowed); ``describe(params)``: more metadata for a params object; ``extra(params)``: frame buffers
+    a params object adds to ``frame`` (and to ``optional``: the second element)."""
 
     frame: tuple[str, ...]
     optional: tuple[str, ...]
@@ -83,6 +84,15 @@ class GraphInputs:
     frame_index: bool = False
     torch_export: str | None = None
     describe: Callable[[object], dict[str, str]] | None = None
+    extra: Callable[[object], tuple[tuple[str, ...], tuple[str, ...]]] | None = None
+
+    def frame_for(self, params) -> tuple[str, ...]:
+        """The frame buffers the graph of ``params`` reads."""
+        return self.frame + (self.extra(params)[0] if self.extra is not None else ())
+
+    def optional_for(self, params) -> tuple[str, ...]:
+        """Those of :meth:`frame_for` an engine may feed as zeros."""
+        return self.optional + (self.extra(params)[1] if self.extra is not None else ())
 
 
 def _enabled(slot: Slot, params) -> bool:
