@@ -26,6 +26,7 @@ import torch.nn.functional as F
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from rtdenoise.data_gen.mitsuba_env import init_mitsuba  # noqa: E402
+from rtdenoise.motion import previous_pixel  # noqa: E402
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 
@@ -125,11 +126,7 @@ def lambda_stats(root: Path) -> None:
     for i in (1, 2):
         oid, oid_prev = oid_of(folder, i), oid_of(folder, i - 1)
         m = seq.frame(i, ["motion"]).motion[0].numpy()
-        h, w = oid.shape
-        ys, xs = np.mgrid[0:h, 0:w]
-        px, py = np.rint(xs + m[0]).astype(int), np.rint(ys + m[1]).astype(int)
-        inside = (px >= 0) & (px < w) & (py >= 0) & (py < h)
-        px, py = px.clip(0, w - 1), py.clip(0, h - 1)
+        px, py, inside = previous_pixel(m)
         now, before = lum[i], lum[i - 1][py, px]
         sphere = np.isin(oid, spheres)
         masks = {"moved": sphere & inside & (oid_prev[py, px] == oid) & (np.abs(now - before) > 0.5 * np.maximum(now, before)),

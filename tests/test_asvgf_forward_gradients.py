@@ -15,6 +15,7 @@ import torch.nn.functional as F
 
 from rtdenoise.denoise import method as method_module
 from rtdenoise.exr import read_exr, write_exr
+from rtdenoise.motion import previous_pixel
 from rtdenoise.sequence import Sequence
 from rtdenoise.validate import validate_sequence
 
@@ -168,11 +169,7 @@ def test_orbit_over_static_glossy_spheres_sees_the_moving_highlight(render):
     for i in range(1, len(seq)):
         oid, oid_prev = object_ids(folder, i), object_ids(folder, i - 1)
         m = seq.frame(i, ["motion"]).motion[0].numpy()
-        h, w = oid.shape
-        ys, xs = np.mgrid[0:h, 0:w]
-        px, py = np.rint(xs + m[0]).astype(int), np.rint(ys + m[1]).astype(int)
-        inside = (px >= 0) & (px < w) & (py >= 0) & (py < h)
-        px, py = px.clip(0, w - 1), py.clip(0, h - 1)
+        px, py, inside = previous_pixel(m)
         now, before = lum[i].T, lum[i - 1].T[py, px]
         sphere = np.isin(oid, spheres) & inside & (oid_prev[py, px] == oid)
         moved = sphere & (np.abs(now - before) > 0.5 * np.maximum(now, before))

@@ -1,9 +1,13 @@
 """The bench report in headless Chromium: it loads from file:// without console errors, the comparer switches
-images, and the live SVGF panel (onnxruntime-web in the page) gives what Python onnxruntime gives for the same step."""
+images, and the live SVGF panel (onnxruntime-web in the page) gives what Python onnxruntime gives for the same step.
+
+The page's screenshots go to a temporary folder; ``RTDENOISE_REPORT_SHOTS=docs/img/report pytest tests/test_report.py``
+refreshes the ones docs/BENCHMARKS.md shows (a plain test run leaves the working tree as it was)."""
 
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -13,7 +17,6 @@ import pytest
 import torch
 
 ROOT = Path(__file__).resolve().parents[1]
-SHOTS = ROOT / "docs" / "img" / "report"
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
 NODE = shutil.which("node")
 # stated tolerance: page (wasm, fp32) vs Python onnxruntime (native CPU, fp32), max abs on tonemapped output
@@ -104,16 +107,24 @@ def report_dir(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def page_run(report_dir) -> dict:
+def shots(tmp_path_factory) -> Path:
+    """Where the screenshots go: ``RTDENOISE_REPORT_SHOTS`` (relative to the repository root), else a temporary folder."""
+    chosen = os.environ.get("RTDENOISE_REPORT_SHOTS")
+    path = ROOT / chosen if chosen else tmp_path_factory.mktemp("report_shots")
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+@pytest.fixture(scope="module")
+def page_run(report_dir, shots) -> dict:
     from rtdenoise.app.report import node_modules
 
     playwright = node_modules("playwright-core")
-    SHOTS.mkdir(parents=True, exist_ok=True)
     driver = report_dir / "drive.cjs"
     driver.write_text(DRIVER)
     env = {"PATH": "/usr/bin:/bin", "HOME": str(report_dir), "CHROMIUM": CHROMIUM,
            "PLAYWRIGHT_CORE": str(playwright)}
-    r = subprocess.run([NODE, str(driver), (report_dir / "report.html").as_uri(), str(SHOTS),
+    r = subprocess.run([NODE, str(driver), (report_dir / "report.html").as_uri(), str(shots),
                         json.dumps(SLIDERS_MOVED)], capture_output=True, text=True, env=env, timeout=900)
     lines = [ln for ln in r.stdout.splitlines() if ln.startswith("{")]
     assert r.returncode == 0 and lines, (r.stdout[-3000:], r.stderr[-3000:])
@@ -153,13 +164,13 @@ def _tonemapped(x) -> np.ndarray:
     return tonemap(torch.as_tensor(np.asarray(x, np.float32))).numpy()
 
 
-def test_report_page_loads_from_file_url_without_console_errors_or_network(page_run, report_dir):
+def test_report_page_loads_from_file_url_without_console_errors_or_network(page_run, report_dir, shots):
     assert page_run["errors"] == []
     assert page_run["requests"] == []  # nothing but file:, blob: and data: URLs
     html = (report_dir / "report.html").read_text()
     assert "http://" not in html and "https://" not in html
     for name in ("report.png", "comparer.png", "live.png"):
-        assert (SHOTS / name).stat().st_size > 10_000
+        assert (shots / name).stat().st_size > 10_000
 
 
 def test_comparer_switches_method_and_frame_images(page_run):

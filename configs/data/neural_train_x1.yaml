@@ -1,7 +1,9 @@
 # Training data of the 1x network (docs/MODELS.md, data budget): 12 randomised scenes + one sequence per
 # family, 8 frames at 96x96 output, 128-spp references (noisy targets are unbiased for L1 in expectation;
 # the reference cost dominates, so many cheap frames beat few clean ones). Seeds disjoint from val_x*.yaml.
+# gradient_samples: A-SVGF's temporal gradients, so `rtdenoise tune configs/tune/asvgf.yaml` reaches its antilag knobs.
 defaults:
+  gradient_samples: true
   frames: 8
   output_size: [96, 96]
   spp: 1
