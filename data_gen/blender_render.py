@@ -9,7 +9,8 @@ samples box-filtered over each pixel, no jitter). The camera of each frame is re
 
 What the scene gets changed for the render (in memory; the .blend is not written): Cycles on the CPU, adaptive
 sampling, denoising, motion blur, compositing and the sequencer off (Cycles' Vector pass needs motion blur off),
-the seed = the frame number, and object pass indices 1..N in name order (the sequence's ``object_id``).
+the seed = the frame number, object pass indices 1..N in name order (the sequence's ``object_id``), and with
+``--threads N`` a fixed number of render threads (default: Blender's automatic count, every core).
 """
 
 from __future__ import annotations
@@ -63,9 +64,12 @@ def render_still(bpy, path: Path) -> float:
     return time.perf_counter() - t0
 
 
-def _configure(scene) -> dict[str, int]:
+def _configure(scene, threads: int = 0) -> dict[str, int]:
     """Cycles settings shared by both renders; returns {object name: pass index}."""
     scene.render.engine = "CYCLES"
+    scene.render.threads_mode = "FIXED" if threads > 0 else "AUTO"
+    if threads > 0:
+        scene.render.threads = threads
     c = scene.cycles
     c.device = "CPU"
     c.use_adaptive_sampling = False
@@ -119,9 +123,10 @@ def _materials(scene):
 
 
 def render_blender(blend: Path, out: Path, frames: tuple[int, int] | None = None, spp: int = 1,
-                   reference_spp: int = 256, scale: float = 1.0, overwrite: bool = False) -> dict:
+                   reference_spp: int = 256, scale: float = 1.0, overwrite: bool = False, threads: int = 0) -> dict:
     """Render ``blend``'s animation (``frames``: Blender frame numbers, inclusive; default its frame range) into
-    the format-v1 sequence ``out``. Returns timings {input_s, reference_s} per frame and the import result."""
+    the format-v1 sequence ``out`` with ``threads`` render threads (0: Blender's automatic count). Returns timings
+    {input_s, reference_s} per frame and the import result."""
     from rtdenoise.atomic import StagedFolder
     from rtdenoise.camera import halton_jitter
 
@@ -135,6 +140,8 @@ def render_blender(blend: Path, out: Path, frames: tuple[int, int] | None = None
         raise ConfigError(f"--spp {spp} / --reference-spp {reference_spp}: expected spp >= 1, reference spp >= 0")
     if scale < 1:
         raise ConfigError(f"--scale {scale}: expected >= 1 (output = round(input x scale))")
+    if threads < 0:
+        raise ConfigError(f"--threads {threads}: expected >= 0 (0: every core)")
     import bpy
 
     try:
@@ -154,7 +161,7 @@ def render_blender(blend: Path, out: Path, frames: tuple[int, int] | None = None
     first, last = frames or (scene.frame_start, scene.frame_end)
     if last < first:
         raise ConfigError(f"{blend}: frame range {first}-{last} is empty")
-    ids = _configure(scene)
+    ids = _configure(scene, threads)
     moving_objects, changing_lights = _animated(scene)
     size = render_size(scene)
     out_size = (max(1, round(size[0] * scale)), max(1, round(size[1] * scale)))
@@ -201,11 +208,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--spp", type=int, default=1, help="samples per pixel of the input frames (default 1)")
     p.add_argument("--reference-spp", type=int, default=256, help="samples per pixel of the references (0: none)")
     p.add_argument("--scale", type=float, default=1.0, help="output / input size per axis of the references")
+    p.add_argument("--threads", type=int, default=0, help="Cycles render threads (default 0: every core)")
     p.add_argument("--overwrite", action="store_true", help="replace a non-empty --out")
 
 
 def run(args: argparse.Namespace) -> int:
-    r = render_blender(args.blend, args.out, args.frames, args.spp, args.reference_spp, args.scale, args.overwrite)
+    r = render_blender(args.blend, args.out, args.frames, args.spp, args.reference_spp, args.scale, args.overwrite,
+                      args.threads)
     per_in = sum(r["input_s"]) / len(r["input_s"])
     per_ref = sum(r["reference_s"]) / len(r["reference_s"]) if r["reference_s"] else 0.0
     print(f"rendered {r['frames']} frames -> {r['path']} ({per_in:.2f} s/frame input, {per_ref:.2f} s/frame reference)")

@@ -15,7 +15,8 @@ import sys
 from pathlib import Path
 
 
-def _material(bpy, name: str, colour, roughness: float, metallic: float = 0.0, emission: float = 0.0):
+def material(bpy, name: str, colour, roughness: float, metallic: float = 0.0, emission: float = 0.0):
+    """A Principled BSDF material (emission in the base colour where ``emission`` > 0)."""
     m = bpy.data.materials.new(name)
     if m.node_tree is None:  # Blender < 5.0 makes node trees on request (5.0 always, and deprecates use_nodes)
         m.use_nodes = True
@@ -52,17 +53,17 @@ def build_demo_scene(frames: int = 4, size: tuple[int, int] = (48, 48)):
         return obj
 
     bpy.ops.mesh.primitive_plane_add(size=8.0, location=(0, 0, 0))
-    add(bpy.context.object, _material(bpy, "floor", (0.7, 0.7, 0.65), 1.0), 1).name = "floor"
+    add(bpy.context.object, material(bpy, "floor", (0.7, 0.7, 0.65), 1.0), 1).name = "floor"
     bpy.ops.mesh.primitive_plane_add(size=8.0, location=(0, 3, 4), rotation=(1.5708, 0, 0))
-    add(bpy.context.object, _material(bpy, "wall", (0.6, 0.3, 0.2), 1.0), 2).name = "wall"
+    add(bpy.context.object, material(bpy, "wall", (0.6, 0.3, 0.2), 1.0), 2).name = "wall"
     bpy.ops.mesh.primitive_cube_add(size=1.0, location=(-1.2, 0.8, 0.5), rotation=(0, 0, 0.5))
-    add(bpy.context.object, _material(bpy, "box", (0.2, 0.5, 0.7), 1.0), 3).name = "box"
+    add(bpy.context.object, material(bpy, "box", (0.2, 0.5, 0.7), 1.0), 3).name = "box"
     bpy.ops.mesh.primitive_uv_sphere_add(radius=0.6, location=(0.4, 0.2, 0.6), segments=32, ring_count=16)
-    sphere = add(bpy.context.object, _material(bpy, "metal", (0.9, 0.8, 0.6), 0.3, metallic=1.0), 4)
+    sphere = add(bpy.context.object, material(bpy, "metal", (0.9, 0.8, 0.6), 0.3, metallic=1.0), 4)
     sphere.name = "sphere"
     bpy.ops.object.shade_smooth()
     bpy.ops.mesh.primitive_plane_add(size=1.2, location=(1.6, 2.9, 2.2), rotation=(1.5708, 0, 0))
-    add(bpy.context.object, _material(bpy, "lamp", (1.0, 0.9, 0.7), 1.0, emission=30.0), 5).name = "lamp"
+    add(bpy.context.object, material(bpy, "lamp", (1.0, 0.9, 0.7), 1.0, emission=30.0), 5).name = "lamp"
 
     cam_data = bpy.data.cameras.new("camera")
     cam_data.lens, cam_data.sensor_width, cam_data.sensor_fit = 35.0, 36.0, "HORIZONTAL"

@@ -90,6 +90,28 @@ def test_motion_of_the_moving_sphere_follows_its_animation(blender_seq):
     assert np.percentile(errors, 99) < 0.05, errors.max()
 
 
+def test_motion_carries_the_previous_reference_onto_the_current_one(blender_seq):
+    """Reference t-1 warped by the motion channel (what the methods do with their history) matches reference t on
+    the static geometry better than the unwarped or the sign-flipped warp: the motion is in the references'
+    convention too (unjittered output grid, previous minus current, y down). The margins are small because the
+    camera moves ~1 px per frame, the sphere's shadow moves on the static floor and the references are noisy."""
+    from rtdenoise.metrics import tonemap
+    from rtdenoise.resample import warp_previous_output
+
+    sphere = blender_seq.meta.scene["objects"]["sphere"]
+    errors = {1.0: 0.0, 0.0: 0.0, -1.0: 0.0}  # motion scale -> squared error summed over frames 1..
+    for t in range(1, FRAMES):
+        f = blender_seq.frame(t, ["motion", "depth", "object_id"])
+        prev, cur = blender_seq.reference(t - 1).color, blender_seq.reference(t).color
+        _, inside = warp_previous_output(prev, f.motion, 1.0)
+        static = ((inside > 0) & (f.depth > 0) & (f.object_id != sphere)).expand_as(cur)
+        assert static.sum() > 3 * 1000
+        for k in errors:
+            warped, _ = warp_previous_output(prev, f.motion * k, 1.0)
+            errors[k] += float(((tonemap(warped) - tonemap(cur))[static] ** 2).sum())
+    assert errors[1.0] < 0.9 * errors[0.0] and errors[1.0] < 0.8 * errors[-1.0], errors
+
+
 def test_background_motion_is_the_camera_rotation_of_the_ray(blender_seq):
     for t in range(1, FRAMES):
         f, prev = blender_seq.frame(t), blender_seq.camera(t - 1)
