@@ -1,10 +1,11 @@
 """PNG contact sheet of a sequence: one row per frame; colour, albedo, normal, motion, reference (+ specular, depth).
 
-    python -m rtdenoise.data_gen.contact_sheet OUT/smoke_x1 docs/img/data/smoke.png [--frames 0 2] [--tile 64]
+    python -m rtdenoise.data_gen.contact_sheet OUT/smoke_x1 [OUT/other_x1 ...] docs/img/data/smoke.png [--frames 0 2] [--tile 64]
 
 Radiance is tonemapped (x/(1+x), sRGB, as rtdenoise.output); normals as 0.5 + 0.5 n; motion as a flow colour wheel
 (hue = direction, saturation = length / the sheet's largest on-screen motion; black = off-screen, longer than the
-frame); depth as 1 - depth/max (near = bright).
+frame); depth as 1 - depth/max (near = bright). Several sequences stack their rows in the order given (each with its
+own motion scale).
 """
 
 from __future__ import annotations
@@ -71,12 +72,13 @@ def contact_sheet(path: str | Path, frames: list[int] | None = None, tile: int =
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("sequence", type=Path)
+    p.add_argument("sequences", type=Path, nargs="+", metavar="sequence")
     p.add_argument("out", type=Path)
     p.add_argument("--frames", type=int, nargs="*", default=None)
     p.add_argument("--tile", type=int, default=64)
     a = p.parse_args(argv)
-    save_png(a.out, contact_sheet(a.sequence, a.frames, a.tile), tonemap=False)
+    sheet = np.concatenate([contact_sheet(s, a.frames, a.tile) for s in a.sequences], 1)
+    save_png(a.out, sheet, tonemap=False)
     print(f"wrote {a.out} (columns: {', '.join(COLUMNS)})")
     return 0
 
