@@ -174,11 +174,31 @@ def test_every_method_denoises_the_blender_sequence(blender_seq, method):
 
 
 def test_render_blender_at_scale_2_writes_references_at_twice_the_size(blend, tmp_path):
-    r = _cli("render-blender", blend, "--out", tmp_path / "x2", "--frames", "1-2", "--scale", "2", "--reference-spp", "8")
+    r = _cli("render-blender", blend, "--out", tmp_path / "x2", "--frames", "1-2", "--scale", "2", "--reference-spp", "8",
+             "--threads", "1")
     assert r.returncode == 0, r.stderr
     seq = Sequence(tmp_path / "x2")
     assert seq.meta.input_size == SIZE and seq.meta.output_size == (96, 96) and seq.meta.scale == 2.0 and len(seq) == 2
     assert validate_sequence(seq.path).ok and seq.reference(1).color.shape == (1, 3, 96, 96)
+
+
+@pytest.mark.parametrize("name", ["interior", "metal_table", "lamps"])
+def test_valset_scenes_have_a_moving_camera_and_interior_a_moving_object(name):
+    """The val set's scenes (data_gen/blender_valset.py) as built, before any render: a camera format v1 can
+    describe, a camera that moves every frame, and a keyed object other than the camera in ``interior`` only."""
+    from rtdenoise.data_gen.blender_camera import check_camera
+    from rtdenoise.data_gen.blender_render import _animated
+    from rtdenoise.data_gen.blender_valset import SCENES
+
+    scene = SCENES[name](3, (8, 8))
+    assert check_camera(scene) == []
+    poses = []
+    for f in (1, 2, 3):
+        scene.frame_set(f)
+        poses.append(np.array(scene.camera.matrix_world))
+    assert all(np.abs(a - b).max() > 1e-3 for a, b in zip(poses, poses[1:]))
+    moving_objects, changing_lights = _animated(scene)
+    assert moving_objects == (name == "interior") and not changing_lights
 
 
 def test_render_blender_refuses_what_it_cannot_render_in_one_line(tmp_path):
