@@ -90,6 +90,28 @@ def test_motion_of_the_moving_sphere_follows_its_animation(blender_seq):
     assert np.percentile(errors, 99) < 0.05, errors.max()
 
 
+def test_motion_carries_the_previous_reference_onto_the_current_one(blender_seq):
+    """Reference t-1 warped by the motion channel (what the methods do with their history) matches reference t on
+    the static geometry better than the unwarped or the sign-flipped warp: the motion is in the references'
+    convention too (unjittered output grid, previous minus current, y down). The margins are small because the
+    camera moves ~1 px per frame, the sphere's shadow moves on the static floor and the references are noisy."""
+    from rtdenoise.metrics import tonemap
+    from rtdenoise.resample import warp_previous_output
+
+    sphere = blender_seq.meta.scene["objects"]["sphere"]
+    errors = {1.0: 0.0, 0.0: 0.0, -1.0: 0.0}  # motion scale -> squared error summed over frames 1..
+    for t in range(1, FRAMES):
+        f = blender_seq.frame(t, ["motion", "depth", "object_id"])
+        prev, cur = blender_seq.reference(t - 1).color, blender_seq.reference(t).color
+        _, inside = warp_previous_output(prev, f.motion, 1.0)
+        static = ((inside > 0) & (f.depth > 0) & (f.object_id != sphere)).expand_as(cur)
+        assert static.sum() > 3 * 1000
+        for k in errors:
+            warped, _ = warp_previous_output(prev, f.motion * k, 1.0)
+            errors[k] += float(((tonemap(warped) - tonemap(cur))[static] ** 2).sum())
+    assert errors[1.0] < 0.9 * errors[0.0] and errors[1.0] < 0.8 * errors[-1.0], errors
+
+
 def test_background_motion_is_the_camera_rotation_of_the_ray(blender_seq):
     for t in range(1, FRAMES):
         f, prev = blender_seq.frame(t), blender_seq.camera(t - 1)
@@ -152,11 +174,31 @@ def test_every_method_denoises_the_blender_sequence(blender_seq, method):
 
 
 def test_render_blender_at_scale_2_writes_references_at_twice_the_size(blend, tmp_path):
-    r = _cli("render-blender", blend, "--out", tmp_path / "x2", "--frames", "1-2", "--scale", "2", "--reference-spp", "8")
+    r = _cli("render-blender", blend, "--out", tmp_path / "x2", "--frames", "1-2", "--scale", "2", "--reference-spp", "8",
+             "--threads", "1")
     assert r.returncode == 0, r.stderr
     seq = Sequence(tmp_path / "x2")
     assert seq.meta.input_size == SIZE and seq.meta.output_size == (96, 96) and seq.meta.scale == 2.0 and len(seq) == 2
     assert validate_sequence(seq.path).ok and seq.reference(1).color.shape == (1, 3, 96, 96)
+
+
+@pytest.mark.parametrize("name", ["interior", "metal_table", "lamps"])
+def test_valset_scenes_have_a_moving_camera_and_interior_a_moving_object(name):
+    """The val set's scenes (data_gen/blender_valset.py) as built, before any render: a camera format v1 can
+    describe, a camera that moves every frame, and a keyed object other than the camera in ``interior`` only."""
+    from rtdenoise.data_gen.blender_camera import check_camera
+    from rtdenoise.data_gen.blender_render import _animated
+    from rtdenoise.data_gen.blender_valset import SCENES
+
+    scene = SCENES[name](3, (8, 8))
+    assert check_camera(scene) == []
+    poses = []
+    for f in (1, 2, 3):
+        scene.frame_set(f)
+        poses.append(np.array(scene.camera.matrix_world))
+    assert all(np.abs(a - b).max() > 1e-3 for a, b in zip(poses, poses[1:]))
+    moving_objects, changing_lights = _animated(scene)
+    assert moving_objects == (name == "interior") and not changing_lights
 
 
 def test_render_blender_refuses_what_it_cannot_render_in_one_line(tmp_path):
