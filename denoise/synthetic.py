@@ -12,7 +12,7 @@ import math
 
 import torch
 
-from rtdenoise.camera import halton_jitter, look_at
+from rtdenoise.camera import focal_scale, halton_jitter, look_at, pixel_centres
 from rtdenoise.channels import CHANNELS
 from rtdenoise.frame import Camera, Frame
 
@@ -39,7 +39,6 @@ def synthetic_frame(width: int, height: int, index: int = 0, seed: int = 0, dtyp
     nx, ny = -0.6 * (xs - 0.2) * bump, 0.5 - 0.6 * (ys + 0.1) * bump
     n = torch.stack([nx, ny, -torch.ones_like(xs)], 0)
     n = (n / n.norm(dim=0, keepdim=True))[None]
-    pos = torch.stack([xs * depth[0, 0], ys * depth[0, 0], depth[0, 0]], 0)[None]
     checker = ((torch.floor(xs * 8) + torch.floor(ys * 8)) % 2)[None, None]
     albedo = torch.cat([0.2 + 0.6 * checker, 0.3 + 0.3 * checker, 0.5 - 0.2 * checker], 1)
     light = (0.5 + 0.5 * (n[:, 1:2]).clamp_min(0))
@@ -51,14 +50,32 @@ def synthetic_frame(width: int, height: int, index: int = 0, seed: int = 0, dtyp
     cam = Camera(torch.tensor([look_at([0, 0, -3], [0, 0, 0], [0, 1, 0])], dtype=torch.float64),
                  torch.tensor([50.0], dtype=torch.float64), torch.tensor([0.01], dtype=torch.float64),
                  torch.tensor([1000.0], dtype=torch.float64))
+    jitter = torch.tensor([halton_jitter(index)], dtype=torch.float32)
+    pos = _positions(depth, cam, jitter)
     f = Frame(color=color, albedo=albedo, specular_albedo=torch.full_like(albedo, 0.04), normal=n, depth=depth,
               position=pos, motion=torch.zeros(1, 2, height, width), roughness=0.3 + 0.5 * checker,
               emission=emis, diffuse=diffuse, specular=spec,
               diffuse_hitdist=torch.full_like(depth, 1.0), specular_hitdist=torch.full_like(depth, 2.0) if specular
               else None, object_id=torch.ones_like(depth),
               reshade=color * (1 + 0.05 * torch.rand(1, 3, height, width, generator=g)),
-              camera=cam, jitter=torch.tensor([halton_jitter(index)], dtype=torch.float32), index=index)
+              camera=cam, jitter=jitter, index=index)
     return f.map(lambda t: t.to(dtype)) if dtype != torch.float32 else f
+
+
+def _positions(depth: torch.Tensor, cam: Camera, jitter: torch.Tensor) -> torch.Tensor:
+    """World positions (1, 3, H, W) of the jittered samples at view depth ``depth``: the inverse of
+    :func:`rtdenoise.camera.project`, so the methods' reprojection finds the history of a static view (positions
+    that disagree with the camera would reset every pixel every frame)."""
+    h, w = depth.shape[-2:]
+    z = depth.double()
+    px = pixel_centres((w, h), jitter).double()  # (1, 2, H, W): pixel index + 0.5 + jitter
+    k = focal_scale(cam.fov_x).view(-1, 1, 1, 1)
+    x_cam = (0.5 - px[:, 0:1] / w) * z / k
+    y_cam = (0.5 - px[:, 1:2] / h) * z / (k * (w / h))
+    c = torch.cat([x_cam, y_cam, z], 1)
+    m = cam.to_world.double()
+    world = torch.einsum("bij,bjhw->bihw", m[:, :3, :3], c) + m[:, :3, 3, None, None]
+    return world.float()
 
 
 assert set(Frame.__dataclass_fields__) >= set(CHANNELS)

@@ -207,7 +207,7 @@ def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor
     now, prev_e, n_e = factors[:, k:], warped[:, k:-1], n
     if emission.read is not None:  # moving pixels: the history of this sample's surface only
         surface, conf = emission.read(previous.to(factors.dtype))
-        moving = (m.norm(dim=1, keepdim=True) >= emission.surface_motion).to(m.dtype)
+        moving = (torch.sqrt(m[:, :1] * m[:, :1] + m[:, 1:2] * m[:, 1:2]) >= emission.surface_motion).to(m.dtype)
         keep_s = conf * hit
         prev_e = lerp(prev_e, surface[:, k:-1], moving)
         n_e = lerp(n, keep_s * (surface[:, -1:].clamp(0, MAX_COUNT - 1) + 1) + (1 - keep_s), moving)

@@ -131,6 +131,14 @@ def reference_depth(guide: Guide, prev: PrevGeometry) -> Tensor:
     return torch.where(guide.hit > 0, z.to(guide.depth.dtype), guide.depth)
 
 
+def vector_length(v: Tensor) -> Tensor:
+    """Euclidean length over the 3 channels of ``v`` (B, 3, H, W) -> (B, 1, H, W), written out: ``norm(dim=1)``
+    of a (B, 3, H, W) tensor is a strided reduction that took 160 ms at 1280x720 on one CPU thread (this: 5 ms).
+    The floor keeps the gradient at v = 0 finite (0, as norm's), and moves the length there by 1e-15 at most."""
+    x, y, z = v[:, 0:1], v[:, 1:2], v[:, 2:3]
+    return torch.sqrt((x * x + y * y + z * z).clamp_min(1e-30))
+
+
 def _gather(x: Tensor, idx: Tensor) -> Tensor:
     """x (B, C, H, W) read at flat indices idx (B, 1, H, W) -> (B, C, H, W)."""
     b, c, h, w = x.shape
@@ -140,7 +148,7 @@ def _gather(x: Tensor, idx: Tensor) -> Tensor:
 class _Taps:
     """Reads the previous geometry and history at integer buffer positions (x, y), with validity."""
 
-    def __init__(self, guide: Guide, prev: PrevGeometry, history: Tensor, cfg: ReprojectConfig):
+    def __init__(self, guide: Guide, prev: PrevGeometry, history: Tensor, cfg: ReprojectConfig, zref: Tensor):
         self.g, self.p, self.cfg = guide, prev, cfg
         self.h, self.w = prev.depth.shape[-2:]
         parts = [history, prev.depth, prev.normal, prev.hit]
@@ -148,7 +156,7 @@ class _Taps:
             parts.append(prev.object_id)
         self.packed = torch.cat([t.to(history.dtype) for t in parts], 1)
         self.nh = history.shape[1]
-        self.zref = reference_depth(guide, prev)
+        self.zref = zref
 
     def read(self, x: Tensor, y: Tensor) -> tuple[Tensor, Tensor]:
         """(history (B, C, H, W), validity (B, 1, H, W) in [0, 1]) of the taps at integer coordinates x, y."""
@@ -159,7 +167,7 @@ class _Taps:
         hist, z, n, hit = v[:, :nh], v[:, nh:nh + 1], v[:, nh + 1:nh + 4], v[:, nh + 4:nh + 5]  # packed in __init__
         t = cfg.temperature
         rz = (z - self.zref).abs() / (g.dz + 0.01)
-        rn = (n - g.normal).norm(dim=1, keepdim=True) / (g.dn + 0.01)
+        rn = vector_length(n - g.normal) / (g.dn + 0.01)
         valid = on * hit * g.hit * soft_step(cfg.depth_tolerance - rz, t) * soft_step(cfg.normal_tolerance - rn, t)
         if v.shape[1] > nh + 5:
             valid = valid * ((v[:, nh + 5:nh + 6] - g.object_id).abs() < 0.5).to(valid.dtype)
@@ -182,17 +190,18 @@ def reproject(coords: Tensor, guide: Guide, prev: PrevGeometry, history: Tensor,
         (history read at this frame's pixels (B, C, H, W), confidence (B, 1, H, W): 1 = valid history, 0 = reset;
         soft between when ``cfg.temperature > 0``). Where confidence is 0 the history is 0, never NaN.
     """
+    zref = reference_depth(guide, prev)
     if at is None:
-        return _reproject(coords, guide, prev, history, cfg)
-    _, seen = _reproject(coords, guide, prev, torch.zeros_like(history[:, :1]), cfg)  # the geometry tests
-    hist, conf = _reproject(at, guide, prev, history, cfg)
+        return _reproject(coords, guide, prev, history, cfg, zref)
+    _, seen = _reproject(coords, guide, prev, torch.zeros_like(history[:, :1]), cfg, zref)  # the geometry tests
+    hist, conf = _reproject(at, guide, prev, history, cfg, zref)
     conf = conf * seen
     return torch.where(conf > 0, hist, torch.zeros_like(hist)), conf
 
 
 def _reproject(coords: Tensor, guide: Guide, prev: PrevGeometry, history: Tensor,
-               cfg: ReprojectConfig) -> tuple[Tensor, Tensor]:
-    taps = _Taps(guide, prev, history, cfg)
+               cfg: ReprojectConfig, zref: Tensor) -> tuple[Tensor, Tensor]:
+    taps = _Taps(guide, prev, history, cfg, zref)
     cx, cy = coords[:, 0:1], coords[:, 1:2]
     x0, y0 = torch.floor(cx), torch.floor(cy)
     fx, fy = cx - x0, cy - y0

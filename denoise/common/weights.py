@@ -33,7 +33,18 @@ def depth_exponent(z_p: Tensor, z_q: Tensor, sigma_z: Tensor | float, dz_p: Tens
 
 def normal_power(n_p: Tensor, n_q: Tensor, sigma_n: Tensor | float) -> Tensor:
     """max(0, n_p . n_q)^sigma_n (SVGF eq. 4); the base is clamped at 1e-8 so d/dsigma_n stays finite."""
-    return (n_p * n_q).sum(1, keepdim=True).clamp(1e-8, 1.0) ** sigma_n
+    return torch.exp(normal_exponent(n_p, n_q, sigma_n))
+
+
+def normal_exponent(n_p: Tensor, n_q: Tensor, sigma_n: Tensor | float) -> Tensor:
+    """log of :func:`normal_power`: sigma_n log(clamp(n_p . n_q, 1e-8, 1)), to add into one exp with the other
+    exponents (pow with a tensor exponent cost 10 ms at 1280x720 on one CPU thread, exp 1.1 ms, log 1.5 ms)."""
+    return sigma_n * torch.log(dot3(n_p, n_q).clamp(1e-8, 1.0))
+
+
+def dot3(a: Tensor, b: Tensor) -> Tensor:
+    """Per-pixel dot product of two (B, 3, H, W) tensors -> (B, 1, H, W), written out (no reduction kernel)."""
+    return a[:, 0:1] * b[:, 0:1] + a[:, 1:2] * b[:, 1:2] + a[:, 2:3] * b[:, 2:3]
 
 
 def plane_distance(x_p: Tensor, n_p: Tensor, x_q: Tensor) -> Tensor:

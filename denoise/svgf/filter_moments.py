@@ -5,13 +5,14 @@ from __future__ import annotations
 import math
 
 import torch
+import torch.nn.functional as F
 from torch import Tensor
 
 from ..common.atrous import Views
 from ..common.color import luminance
 from ..common.gbuffer import Guide
 from ..common.taps import Padded
-from ..common.weights import depth_exponent, normal_power
+from ..common.weights import depth_exponent, dot3, normal_power
 
 
 def temporal_variance(moments: Tensor) -> Tensor:
@@ -21,7 +22,41 @@ def temporal_variance(moments: Tensor) -> Tensor:
 
 def spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, params) -> tuple[Tensor, Tensor]:
     """7x7 bilateral estimate for young pixels (Falcor): weights exp(-|dl| / sigma_l - |dz| / (3 fwidth z |p-q|))
-    * max(0, n.n)^sigma_n, illumination and moments averaged, variance boosted by 4 / h."""
+    * max(0, n.n)^sigma_n, illumination and moments averaged, variance boosted by 4 / h.
+
+    One exp per tap (the normal's pow as sigma_n log(.) inside it), the depth denominators once per tap
+    distance, every tap a view of one padded stack; equal to :func:`reference_spatial_estimate`."""
+    r = int(params.spatial_variance_radius)
+    lum = luminance(illum)
+    hh, ww = lum.shape[-2:]
+    hit = guide.hit
+    # illumination 3 and moments 2 (what is averaged), luminance 1, depth 1, normal 3, hit 1
+    stack = F.pad(torch.cat([illum, moments, lum, guide.depth, guide.normal, hit], 1), (r, r, r, r))
+    depth_scale = 3.0 * guide.dz.clamp_min(1e-8)
+    inv_sigma_l = 1 / params.sigma_l
+    inv_depth = {}
+    num = torch.cat([illum, moments], 1)
+    den = torch.ones_like(lum)
+    for dy in range(-r, r + 1):
+        for dx in range(-r, r + 1):
+            if dx == 0 and dy == 0:
+                continue
+            q = stack[..., r + dy: r + dy + hh, r + dx: r + dx + ww]
+            cls = (min(abs(dx), abs(dy)), max(abs(dx), abs(dy)))
+            if cls not in inv_depth:
+                inv_depth[cls] = 1 / (depth_scale * math.hypot(dx, dy) + 1e-6)
+            e = ((lum - q[:, 5:6]).abs() * inv_sigma_l + (guide.depth - q[:, 6:7]).abs() * inv_depth[cls]
+                 - params.sigma_n * torch.log(dot3(guide.normal, q[:, 7:10]).clamp(1e-8, 1.0)))
+            w = torch.exp(-e) * q[:, 10:11] * hit
+            num = num + w * q[:, 0:5]
+            den = den + w
+    num_i, num_m = (num / den).split([3, 2], 1)
+    var = temporal_variance(num_m) * (float(params.variance_history) / h.clamp_min(1))
+    return num_i, var
+
+
+def reference_spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, params) -> tuple[Tensor, Tensor]:
+    """:func:`spatial_estimate` tap by tap through the shared weight functions: the reference form."""
     r = int(params.spatial_variance_radius)
     lum = luminance(illum)
     v = Views({"depth": guide.depth, "normal": guide.normal, "hit": guide.hit, "luminance": lum}, r)
@@ -56,11 +91,13 @@ def estimate_variance(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, p
     """(illumination, variance): temporal variance where h >= variance_history, the spatial estimate below; with
     ``variance_of_mean`` scaled to the variance of the integrated colour (:func:`mean_variance_factor`).
 
-    The 7x7 pass is skipped when no pixel is young (a host-side test), except with ``branch_free`` (the ONNX
-    export), which always runs it and keeps the same result with ``where``."""
+    The 7x7 pass is skipped when no surface pixel is young (a host-side test), except with ``branch_free`` (the
+    ONNX export), which always runs it and keeps the same result with ``where``. Background pixels (``hit`` 0,
+    history length 1) are not young: there the 7x7 weights are all 0 and the estimate equals the temporal
+    variance of their single sample (0), so a view with sky does not run the pass every frame."""
     var = temporal_variance(moments)
-    if params.variance_history > 0 and (branch_free or bool((h < params.variance_history).any())):
-        young = h < params.variance_history
+    young = (h < params.variance_history) & (guide.hit > 0)
+    if params.variance_history > 0 and (branch_free or bool(young.any())):
         s_illum, s_var = spatial_estimate(illum, moments, h, guide, params)
         if params.spatial_filters_color:  # Falcor replaces the colour too; the paper estimates only the variance
             illum = torch.where(young, s_illum, illum)
