@@ -52,6 +52,8 @@ class MethodSpec(Strict):
                                 "'scene needs' table")
     taa: bool = Field(False, description="follow the method with the engine's temporal anti-aliasing pass "
                       "(rtdenoise.denoise.taa, Falcor's defaults); its time is included")
+    compile: bool = Field(False, description="classical: run the step torch.compile'd; ms/frame without the "
+                          "compilation, which the results hold as compile_s (docs/ENGINE.md)")
 
 
 class BenchConfig(Strict):
@@ -101,7 +103,7 @@ def method_problems(k: int, spec: MethodSpec) -> list[str]:
             if bad:
                 problems.append(f"{where}.overrides: {', '.join(bad)}: a trained model takes its runtime settings "
                                 f"only ({', '.join(RUNTIME_SETTINGS)})")
-        for key in ("params",) + (() if spec.method == "neural" else ("overrides",)):
+        for key in ("params", "compile") + (() if spec.method == "neural" else ("overrides",)):
             if getattr(spec, key):
                 problems.append(f"{where}.{key}: only the classical methods ({', '.join(CLASSICAL)}) take {key}")
     if spec.method == "onnx" and spec.model is None:
@@ -157,7 +159,8 @@ def macs_of(spec: MethodSpec, seq: Sequence) -> float | None:
 
 def spec_frames(spec: MethodSpec, seq: Sequence):
     """``run_method`` with everything the spec sets (the timed run and the memory probe must run the same thing)."""
-    return run_method(spec.method, seq, spec.params, spec.model, spec.overrides, spec.full_pipeline, spec.taa)
+    return run_method(spec.method, seq, spec.params, spec.model, spec.overrides, spec.full_pipeline, spec.taa,
+                      compile_step=spec.compile)
 
 
 def run_one(spec: MethodSpec, seq: Sequence, repeats: int, with_flip: bool, flip_every: int = 1) -> tuple[dict, list[torch.Tensor]]:

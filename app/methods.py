@@ -95,8 +95,8 @@ def runtime_overrides(cfg, overrides: dict, where: str):
 
 
 def run_method(method: str, seq: Sequence, params: str | Path | None = None, model: str | Path | None = None,
-               overrides: dict | None = None, full_pipeline: bool = False, taa: bool = False
-               ) -> tuple[Iterator[tuple[int, torch.Tensor, float]], dict]:
+               overrides: dict | None = None, full_pipeline: bool = False, taa: bool = False,
+               compile_step: bool = False) -> tuple[Iterator[tuple[int, torch.Tensor, float]], dict]:
     """Start ``method`` on ``seq``; returns (iterator of (index, output, ms), description for run.json).
 
     ``taa``: follow every output with the engine's temporal anti-aliasing pass (:mod:`rtdenoise.denoise.taa`,
@@ -106,9 +106,12 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
     neural: runtime settings of the model's config (:func:`runtime_overrides`).
     ``full_pipeline``: classical methods ignore the sequence's ``contents`` and run every path (specular,
     emission) as if the scene had it: the cost that modelling only what the scene needs avoids.
+    ``compile_step``: classical methods run their step torch.compile'd (:func:`rtdenoise.denoise.runner.compiled_step`);
+    the per-frame ms exclude compilation, whose seconds the description holds as ``compile_s`` once the frames
+    have been consumed.
     """
     if taa:
-        frames, desc = run_method(method, seq, params, model, overrides, full_pipeline)
+        frames, desc = run_method(method, seq, params, model, overrides, full_pipeline, compile_step=compile_step)
         return with_taa(frames, seq), {**desc, "taa": "falcor defaults (rtdenoise.denoise.taa)"}
     size = tuple(seq.meta.output_size)
     if method == "noisy":
@@ -122,10 +125,17 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
         p = load_params(method, params)
         if overrides:
             p = type(p).from_dict({**p.to_dict(), **overrides}, where=f"{method} overrides")
-        den = Denoiser(method, p)
-        return den.run_sequence(seq, full_pipeline=full_pipeline), {
-            "params": p.to_dict(), "params_file": str(params) if params else None,
-            "channels_read": den.channels(seq, full_pipeline), "full_pipeline": full_pipeline}
+        den = Denoiser(method, p, compile=compile_step)
+        desc = {"params": p.to_dict(), "params_file": str(params) if params else None,
+                "channels_read": den.channels(seq, full_pipeline), "full_pipeline": full_pipeline,
+                "compiled": compile_step}
+
+        def frames():
+            yield from den.run_sequence(seq, full_pipeline=full_pipeline)
+            if compile_step:
+                desc["compile_s"] = den.compile_s
+
+        return frames(), desc
     if method == "onnx":
         import numpy as np
 
@@ -196,14 +206,14 @@ def run_method(method: str, seq: Sequence, params: str | Path | None = None, mod
 
 
 def denoise_sequence(method: str, seq_dir: Path, out_dir: Path, params=None, model=None, preview=False,
-                     taa: bool = False, overwrite: bool = False) -> dict:
+                     taa: bool = False, overwrite: bool = False, compile_step: bool = False) -> dict:
     """Denoise every frame of ``seq_dir`` into ``out_dir``: frames and ``run.json`` are written to
     ``out_dir.partial`` and moved into place when the last frame is done, so ``out_dir`` is either the previous
     folder or this run's whole output. A non-empty ``out_dir`` is refused unless ``overwrite``."""
     staged = StagedFolder(out_dir, overwrite, what=f"{method} output")
     staged.check()  # before the model loads: a refused folder costs nothing
     seq = Sequence(seq_dir)
-    frames, desc = run_method(method, seq, params, model, taa=taa)
+    frames, desc = run_method(method, seq, params, model, taa=taa, compile_step=compile_step)
     with staged as work:
         writer = OutputWriter(work, preview=preview)
         times = []
@@ -231,6 +241,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--taa", action="store_true", help="follow the denoiser with temporal anti-aliasing (Falcor's "
                    "TAA pass, as an engine runs it; docs/DENOISERS.md)")
     p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: torch's default)")
+    p.add_argument("--compile", action="store_true", help="classical methods: run the step torch.compile'd "
+                   "(CPU: 3-4x faster per frame at 720p, after 1-3 min of compilation, cached on disk by Inductor; "
+                   "run.json's compile_s; docs/ENGINE.md)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -239,8 +252,12 @@ def run(args: argparse.Namespace) -> int:
     method = args.method or (("onnx" if args.model.suffix == ".onnx" else "neural") if args.model else None)
     if method is None:
         raise SystemExit("rtdenoise denoise: give --method (or --model)")
+    if args.compile and method not in CLASSICAL:
+        raise SystemExit(f"rtdenoise denoise: --compile applies to the classical methods ({', '.join(CLASSICAL)}), "
+                         f"not {method}")
     r = denoise_sequence(method, args.sequence, args.out, args.params, args.model, args.preview, args.taa,
-                         overwrite=args.overwrite)
+                         overwrite=args.overwrite, compile_step=args.compile)
+    compiled = f", compiled in {r['compile_s']:.0f} s" if r.get("compile_s") is not None else ""
     print(f"{method}{' + taa' if args.taa else ''}: {len(r['timings']['ms_per_frame'])} frames -> {args.out} "
-          f"({r['timings']['ms_per_frame_median']:.1f} ms/frame median)")
+          f"({r['timings']['ms_per_frame_median']:.1f} ms/frame median{compiled})")
     return 0

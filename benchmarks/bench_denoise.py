@@ -1,16 +1,21 @@
-"""Cost of the classical denoisers: ms/frame and peak memory per method, eager vs torch.compile, the saving of
-A-SVGF's per-pixel level count, and of modelling only what the scene needs. Also (``--figures``) the quality
-table and the PNG crops of docs/DENOISERS.md from the conformance sequences.
+"""Cost of the denoisers: ms/frame and peak memory per method (the classical filters, OIDN balanced, the tiny
+network), eager vs torch.compile, as a ratio to OIDN balanced's ms at the same size; the cost of an SVGF tuning
+step; the saving of A-SVGF's per-pixel level count, and of modelling only what the scene needs. Also
+(``--figures``) the quality table and the PNG crops of docs/DENOISERS.md from the conformance sequences.
 
     python benchmarks/bench_denoise.py                      # eager, 256x256 and 1280x720, every method
-    python benchmarks/bench_denoise.py --compile --rows main --sizes 256x256   # + torch.compile (minutes per shape)
+    python benchmarks/bench_denoise.py --compile --rows main,tune   # + torch.compile (minutes per method and shape)
     python benchmarks/bench_denoise.py --figures docs/img/denoise
     python benchmarks/bench_denoise.py --rows remodulation    # supersampled vs this frame's remodulation factors
     python benchmarks/bench_denoise.py --rows upscale --sizes 640x360   # 2x: factors at output vs input size
 
 Each measurement runs in its own process (peak memory = the rise of VmHWM over the resident size once inputs
 and warm-up are done; Linux ``clear_refs`` resets the peak). Inputs are synthetic frames (denoise.synthetic):
-timing only. Default: 1 torch thread (on this shared 2-core machine 2 threads were 20-30x slower under load).
+timing only; their positions agree with their camera, so the temporal filters keep a history (a static view:
+no pixel is young after 4 frames). Default: 1 torch thread (on this shared 2-core machine 2 threads were 20-30x
+slower under load), and OIDN held to as many cores. Compiled: ``torch.compile(step, dynamic=False)``; "compile s"
+is the warm-up frames' time above the timed median (compilation, and the recompile once a state exists), with
+Inductor's on-disk cache (TORCHINDUCTOR_CACHE_DIR, default /tmp/torchinductor_$USER): a second run compiles faster.
 """
 
 from __future__ import annotations
@@ -33,15 +38,47 @@ def _status(key: str) -> int:
     return 0
 
 
+def stepper(spec: dict):
+    """step(frame, state) -> (output, state) for the spec's method: a classical filter, OIDN (pyoidn, single frame)
+    or the recurrent network with random weights of its ``size`` (timing only); torch.compile'd (``dynamic=False``,
+    Inductor's cache as configured: TORCHINDUCTOR_CACHE_DIR or its default) when ``spec["mode"]`` is "compiled",
+    except OIDN."""
+    import torch
+
+    name, compiled = spec["method"], spec["mode"] == "compiled"
+    if name.startswith("oidn-"):
+        # OIDN runs its own thread pool, not torch's: held to ``threads`` cores (OIDN_NUM_THREADS and affinity)
+        os.environ["OIDN_NUM_THREADS"] = str(spec["threads"])
+        if hasattr(os, "sched_setaffinity"):
+            os.sched_setaffinity(0, sorted(os.sched_getaffinity(0))[: spec["threads"]])
+        from rtdenoise.models.oidn import oidn_denoise
+
+        quality = name.split("-", 1)[1]
+        return lambda f, state: (oidn_denoise(f, quality), None)
+    if name.startswith("network-"):
+        from rtdenoise.models.config import ModelConfig
+        from rtdenoise.models.network import RecurrentDenoiser
+
+        torch.manual_seed(0)
+        model = RecurrentDenoiser(ModelConfig(size=name.split("-", 1)[1], scale=1.0)).eval()
+        run = torch.compile(model, dynamic=False) if compiled else model
+        return lambda f, state: run(f, state)
+    from rtdenoise.denoise import method as method_module
+
+    impl = method_module(name)
+    params = impl.Params.from_dict(spec.get("params", {}))
+    run = torch.compile(impl.step, dynamic=False) if compiled else impl.step
+    return lambda f, state: run(f, state, params)
+
+
 def worker(spec: dict) -> dict:
     import torch
 
-    from rtdenoise.denoise import method as method_module
     from rtdenoise.denoise.synthetic import synthetic_frame
 
     torch.set_num_threads(spec["threads"])
-    impl = method_module(spec["method"])
-    params = impl.Params.from_dict(spec.get("params", {}))
+    if spec.get("tune"):
+        return tune_worker(spec)
     w, h = spec["size"]
     n, warm = spec["frames"], spec["warmup"]
     frames = [synthetic_frame(w, h, i, specular=spec.get("specular", True), emission=spec.get("emission", True))
@@ -49,15 +86,14 @@ def worker(spec: dict) -> dict:
     if spec.get("scale"):  # upscaling: the method returns output_size (its factors at output size by default)
         for f in frames:
             f.extras["output_size"] = (w * spec["scale"], h * spec["scale"])
-    step = impl.step
-    if spec["mode"] == "compiled":
-        step = torch.compile(impl.step)
+    step = stepper(spec)
     state = None
-    t0 = time.perf_counter()
+    warm_ms = []
     with torch.no_grad():
         for f in frames[:warm]:
-            _, state = step(f, None if spec.get("first_frame") else state, params)
-        warm_s = time.perf_counter() - t0
+            t = time.perf_counter()
+            _, state = step(f, None if spec.get("first_frame") else state)
+            warm_ms.append((time.perf_counter() - t) * 1e3)
         try:
             with open("/proc/self/clear_refs", "w") as fh:
                 fh.write("5")
@@ -67,17 +103,62 @@ def worker(spec: dict) -> dict:
         times, stats = [], []
         for f in frames[warm:]:
             t = time.perf_counter()
-            _, state = step(f, None if spec.get("first_frame") else state, params)
+            _, state = step(f, None if spec.get("first_frame") else state)
             times.append((time.perf_counter() - t) * 1e3)
             if hasattr(state, "stats"):
                 stats.append(state.stats)
         peak = _status("VmHWM")
-    out = {"ms": sorted(times)[len(times) // 2], "ms_all": times, "peak_mb": max(0, peak - base) / 2 ** 20,
-           "warmup_s": warm_s}
+    ms = sorted(times)[len(times) // 2]
+    out = {"ms": ms, "ms_all": times, "peak_mb": max(0, peak - base) / 2 ** 20, "warmup_s": sum(warm_ms) / 1e3}
+    if spec["mode"] == "compiled":  # the first call compiles (and recompiles once the state exists)
+        out["compile_s"] = max(0.0, sum(warm_ms) - len(warm_ms) * ms) / 1e3
     if stats:
         for k in ("pixel_levels", "computed_pixel_levels", "full_pixel_levels", "sparse_levels"):
             out[k] = sum(s[k] for s in stats)
     return out
+
+
+def tune_worker(spec: dict) -> dict:
+    """One tuning step's cost: ``frames`` frames of the filter with every knob a tensor that requires grad, the
+    loss their outputs' mean, forward + backward, against the same frames forward only (no grad)."""
+    import torch
+
+    from rtdenoise.denoise import method as method_module
+    from rtdenoise.denoise.synthetic import synthetic_frame
+
+    impl = method_module(spec["method"])
+    w, h = spec["size"]
+    frames = [synthetic_frame(w, h, i) for i in range(spec["frames"])]
+
+    def clip(params) -> torch.Tensor:
+        state, total = None, 0.0
+        for f in frames:
+            out, state = impl.step(f, state, params)
+            total = total + out.mean() / len(frames)
+        return total
+
+    def forward() -> None:
+        with torch.no_grad():
+            clip(impl.Params())
+
+    def forward_backward() -> None:
+        p = impl.Params()
+        for k in p.knob_names():
+            getattr(p, k).requires_grad_(True)
+        clip(p).backward()
+
+    res = {}
+    for label, fn in (("forward", forward), ("forward_backward", forward_backward)):
+        fn()
+        ts = []
+        for _ in range(spec.get("repeats", 3)):
+            t = time.perf_counter()
+            fn()
+            ts.append((time.perf_counter() - t) * 1e3)
+        res[label + "_ms"] = sorted(ts)[len(ts) // 2]
+    res["ratio"] = res["forward_backward_ms"] / res["forward_ms"]
+    res["ms"], res["peak_mb"] = res["forward_backward_ms"], 0.0
+    return res
 
 
 def measure(spec: dict, timeout: float) -> dict:
@@ -92,16 +173,23 @@ def measure(spec: dict, timeout: float) -> dict:
     return json.loads(lines[-1])
 
 
-def row(label: str, spec: dict, res: dict) -> str:
+def row(label: str, spec: dict, res: dict, oidn_ms: dict) -> str:
+    size = f"{spec['size'][0]}x{spec['size'][1]}"
     if "error" in res:
-        return f"| {label} | {spec['size'][0]}x{spec['size'][1]} | {spec['mode']} | error: {res['error']} | | |"
+        return f"| {label} | {size} | {spec['mode']} | error: {res['error']} | | | | |"
     extra = ""
     if "pixel_levels" in res:
         extra = (f"asked {res['pixel_levels'] / res['full_pixel_levels']:.3f}, computed "
                  f"{res['computed_pixel_levels'] / res['full_pixel_levels']:.3f} of fixed 5 "
                  f"({res['sparse_levels']} compacted levels)")
-    return (f"| {label} | {spec['size'][0]}x{spec['size'][1]} | {spec['mode']} | {res['ms']:.1f} | "
-            f"{res['peak_mb']:.0f} | {extra} |")
+    if "ratio" in res:  # the tuning step
+        extra = (f"{spec['frames']} frames: forward {res['forward_ms']:.0f} ms, forward+backward "
+                 f"{res['forward_backward_ms']:.0f} ms = {res['ratio']:.2f}x forward")
+    oidn = oidn_ms.get(tuple(spec["size"]))
+    ratio = f"{res['ms'] / oidn:.3f}" if oidn and "ratio" not in res else ""
+    compile_s = f"{res['compile_s']:.0f}" if "compile_s" in res else ""
+    peak = f"{res['peak_mb']:.0f}" if "ratio" not in res else ""
+    return (f"| {label} | {size} | {spec['mode']} | {res['ms']:.1f} | {ratio} | {peak} | {compile_s} | {extra} |")
 
 
 def run_benchmark(args) -> None:
@@ -113,7 +201,12 @@ def run_benchmark(args) -> None:
         for mode in modes:
             for size in args.sizes.split(","):
                 for m in methods:
+                    if mode == "compiled" and m.startswith("oidn-"):
+                        continue  # not torch: nothing to compile
                     specs.append((m, {"method": m, "size": SIZES[size], "mode": mode}))
+    if "tune" in rows:  # one tuning step of SVGF: 6 frames at 256x256, forward + backward against forward
+        specs.append(("svgf tuning step", {"method": "svgf", "size": SIZES["256x256"], "mode": "eager", "tune": True,
+                                           "frames_override": 6}))
     if "levels" in rows:
         for size in args.sizes.split(","):
             specs.append(("asvgf fixed 5 levels", {"method": "asvgf", "size": SIZES[size], "mode": "eager",
@@ -151,14 +244,16 @@ def run_benchmark(args) -> None:
             ("svgf single frame (no temporal)", {"method": "svgf", "size": s, "mode": "eager", "first_frame": True}),
         ]
     print(f"threads={args.threads} frames={args.frames} (median ms of the timed frames after {args.warmup} warm-up)")
-    print("| method | size | mode | ms/frame | peak MB | a-trous pixel-levels |")
-    print("|---|---|---|---|---|---|")
-    results = []
+    print("| method | size | mode | ms/frame | x OIDN balanced | peak MB | compile s | notes |")
+    print("|---|---|---|---|---|---|---|---|")
+    results, oidn_ms = [], {}
     for label, spec in specs:
-        spec.update(threads=args.threads, frames=args.frames, warmup=args.warmup)
+        spec.update(threads=args.threads, frames=spec.pop("frames_override", args.frames), warmup=args.warmup)
         res = measure(spec, args.timeout)
         results.append({"label": label, **spec, **res})
-        print(row(label, spec, res), flush=True)
+        if spec["method"] == "oidn-balanced" and "ms" in res:
+            oidn_ms[tuple(spec["size"])] = res["ms"]
+        print(row(label, spec, res, oidn_ms), flush=True)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(results, fh, indent=1)
@@ -261,14 +356,17 @@ def level_costs(args) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--worker", help=argparse.SUPPRESS)
-    ap.add_argument("--methods", default="bilateral,svgf,asvgf,relax")
+    ap.add_argument("--methods", default="oidn-balanced,bilateral,svgf,asvgf,relax,network-tiny",
+                    help="classical methods, oidn-fast|balanced|high, network-tiny|small|base (random weights); "
+                         "OIDN first: the ratio column divides by its ms at the same size")
     ap.add_argument("--sizes", default="256x256,1280x720")
     ap.add_argument("--frames", type=int, default=3, help="timed frames per measurement")
     ap.add_argument("--warmup", type=int, default=2, help="untimed frames first (history, compilation)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--compile", action="store_true", help="also measure torch.compile'd steps")
-    ap.add_argument("--rows", default="main,levels,contents",
-                    help="which groups: main (every method), levels (A-SVGF level counts), contents (scene needs), "
+    ap.add_argument("--rows", default="main,tune,levels,contents",
+                    help="which groups: main (every method), tune (an SVGF tuning step: 6 frames at 256x256, "
+                         "forward + backward vs forward), levels (A-SVGF level counts), contents (scene needs), "
                          "remodulation (supersampled factors on / off), upscale (2x, factors at output vs input size)")
     ap.add_argument("--timeout", type=float, default=1800, help="seconds per measurement")
     ap.add_argument("--json", help="also write the results here")

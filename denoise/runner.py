@@ -27,10 +27,12 @@ class Denoiser(nn.Module):
     >>> outputs, state = d([frame0, frame1, frame2])           # each output (B, 3, H_out, W_out)
     """
 
-    def __init__(self, method: str, params=None):
+    def __init__(self, method: str, params=None, compile: bool = False):
         super().__init__()
         self.method = method
         self.impl = method_module(method)
+        self.compile = compile  # run_sequence: the step torch.compile'd (compile_s: its compilation, seconds)
+        self.compile_s = None
         p = params if params is not None else self.impl.Params()
         self.knobs = nn.ParameterDict({k: nn.Parameter(torch.as_tensor(getattr(p, k)).detach().clone().float())
                                        for k in p.knob_names()})
@@ -66,13 +68,36 @@ class Denoiser(nn.Module):
         """Yield (index, output, milliseconds) per frame; only the channels the method needs are read."""
         names = self.channels(seq, full_pipeline)
         params = self.params()
-        state = None
-        for i in range(len(seq)):
+
+        def frame(i: int) -> Frame:
             f = seq.frame(i, channels=names, dtype=dtype, finite_gbuffers=False)
             f.extras.update(seq.frame_extras())
+            return f
+
+        step = self.impl.step
+        if self.compile:
+            step = compiled_step(self.impl.step)
+            # compiled once for the first frame (no state) and once for a frame with state; those two frames are
+            # run once untimed first (a step is a pure function: the outputs below are the same), so the
+            # per-frame times hold no compilation and compile_s says what it cost
             t = time.perf_counter()
-            out, state = self.impl.step(f, state, params)
+            state = None
+            for i in range(min(2, len(seq))):
+                _, state = step(frame(i), state, params)
+            self.compile_s = time.perf_counter() - t
+        state = None
+        for i in range(len(seq)):
+            f = frame(i)
+            t = time.perf_counter()
+            out, state = step(f, state, params)
             yield i, out, (time.perf_counter() - t) * 1e3
+
+
+def compiled_step(step):
+    """``torch.compile(step)`` for CPU frames of a fixed size (``dynamic=False``: a new size compiles again).
+    Inductor keeps what it compiled on disk (TORCHINDUCTOR_CACHE_DIR, default /tmp/torchinductor_$USER), so a later
+    process compiles the same step faster (docs/ENGINE.md, "Classical filters on CPU")."""
+    return torch.compile(step, dynamic=False)
 
 
 def detach_state(state):

@@ -51,8 +51,11 @@ def reference_svgf_level(illum: Tensor, variance: Tensor, guide: Guide, params, 
                         svgf_weight(params, step))
 
 
-# the channels of the padded stack a level reads its taps from (:func:`svgf_level`), in order
-_TAP = {"illumination": 3, "variance": 1, "luminance": 1, "half_variance": 1, "depth": 1, "normal": 3, "hit": 1}
+# the channels of the two padded stacks a level reads its taps from (:func:`svgf_level`), in order: what the level
+# filters (differentiable in the knobs through the history) and the geometry (never), kept apart so a tap's slice
+# costs the backward pass a zero-filled copy of the first only
+_SIGNAL = {"illumination": 3, "variance": 1, "luminance": 1, "half_variance": 1}
+_GEOMETRY = {"depth": 1, "normal": 3, "hit": 1}
 
 
 def svgf_level(illum: Tensor, variance: Tensor, guide: Guide, params, level: int) -> tuple[Tensor, Tensor]:
@@ -61,7 +64,7 @@ def svgf_level(illum: Tensor, variance: Tensor, guide: Guide, params, level: int
     Per tap w = k exp(-|l_p - l_q| / (sigma_l sqrt(var) + eps) - |z_p - z_q| / (sigma_z fwidth(z_p) d + 1e-6)
     + sigma_n log n_p.n_q) hit_q hit_p, the same terms as :func:`svgf_weight`: pow is written as exp of
     sigma_n log(.) inside the one exp, the depth denominators are computed once per pixel for each of the level's
-    5 tap distances d, and every tap is a view of one zero-padded stack of the buffers (one pad per level).
+    5 tap distances d, and every tap is a view of two zero-padded stacks of the buffers (one pad each per level).
     The prefiltered variance is >= 0 (a clamped variance through positive weights), so the mean of both ends'
     needs no clamp."""
     step = 2 ** level
@@ -71,7 +74,9 @@ def svgf_level(illum: Tensor, variance: Tensor, guide: Guide, params, level: int
     symmetric = bool(params.symmetric_luminance_weight)
     half_var = 0.5 * masked_gaussian3(variance, hit)
     lum = luminance(illum)
-    stack = F.pad(torch.cat([illum, variance, lum, half_var, guide.depth, guide.normal, hit], 1), (r, r, r, r))
+    pad = (r, r, r, r)
+    signal = F.pad(torch.cat([illum, variance, lum, half_var], 1), pad)
+    geometry = F.pad(torch.cat([guide.depth, guide.normal, hit], 1), pad)
     depth_scale = params.sigma_z * guide.dz.clamp_min(1e-8)
     inv_depth = {}  # 1 / (sigma_z fwidth(z) d + 1e-6) per tap distance class (|i|, |j|)
     centre_var = half_var + EPS if symmetric else (2 * half_var).clamp_min(0) + EPS
@@ -86,8 +91,9 @@ def svgf_level(illum: Tensor, variance: Tensor, guide: Guide, params, level: int
         for i in range(-2, 3):
             if i == 0 and j == 0:
                 continue
-            q = dict(zip(_TAP, stack[..., r + j * step: r + j * step + h, r + i * step: r + i * step + w]
-                         .split(list(_TAP.values()), 1)))
+            y, x = r + j * step, r + i * step
+            q = dict(zip(_SIGNAL, signal[..., y: y + h, x: x + w].split(list(_SIGNAL.values()), 1)))
+            q.update(zip(_GEOMETRY, geometry[..., y: y + h, x: x + w].split(list(_GEOMETRY.values()), 1)))
             cls = (min(abs(i), abs(j)), max(abs(i), abs(j)))
             if cls not in inv_depth:
                 inv_depth[cls] = 1 / (depth_scale * math.hypot(i * step, j * step) + 1e-6)

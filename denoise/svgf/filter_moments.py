@@ -25,13 +25,15 @@ def spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, pa
     * max(0, n.n)^sigma_n, illumination and moments averaged, variance boosted by 4 / h.
 
     One exp per tap (the normal's pow as sigma_n log(.) inside it), the depth denominators once per tap
-    distance, every tap a view of one padded stack; equal to :func:`reference_spatial_estimate`."""
+    distance, every tap a view of two padded stacks; equal to :func:`reference_spatial_estimate`."""
     r = int(params.spatial_variance_radius)
     lum = luminance(illum)
     hh, ww = lum.shape[-2:]
     hit = guide.hit
-    # illumination 3 and moments 2 (what is averaged), luminance 1, depth 1, normal 3, hit 1
-    stack = F.pad(torch.cat([illum, moments, lum, guide.depth, guide.normal, hit], 1), (r, r, r, r))
+    # what is averaged and compared (illumination 3, moments 2, luminance 1) apart from the geometry (depth 1,
+    # normal 3, hit 1), which needs no gradient: a tap's slice costs the backward pass a copy of the first only
+    signal = F.pad(torch.cat([illum, moments, lum], 1), (r, r, r, r))
+    geometry = F.pad(torch.cat([guide.depth, guide.normal, hit], 1), (r, r, r, r))
     depth_scale = 3.0 * guide.dz.clamp_min(1e-8)
     inv_sigma_l = 1 / params.sigma_l
     inv_depth = {}
@@ -41,13 +43,14 @@ def spatial_estimate(illum: Tensor, moments: Tensor, h: Tensor, guide: Guide, pa
         for dx in range(-r, r + 1):
             if dx == 0 and dy == 0:
                 continue
-            q = stack[..., r + dy: r + dy + hh, r + dx: r + dx + ww]
+            q = signal[..., r + dy: r + dy + hh, r + dx: r + dx + ww]
+            g = geometry[..., r + dy: r + dy + hh, r + dx: r + dx + ww]
             cls = (min(abs(dx), abs(dy)), max(abs(dx), abs(dy)))
             if cls not in inv_depth:
                 inv_depth[cls] = 1 / (depth_scale * math.hypot(dx, dy) + 1e-6)
-            e = ((lum - q[:, 5:6]).abs() * inv_sigma_l + (guide.depth - q[:, 6:7]).abs() * inv_depth[cls]
-                 - params.sigma_n * torch.log(dot3(guide.normal, q[:, 7:10]).clamp(1e-8, 1.0)))
-            w = torch.exp(-e) * q[:, 10:11] * hit
+            e = ((lum - q[:, 5:6]).abs() * inv_sigma_l + (guide.depth - g[:, 0:1]).abs() * inv_depth[cls]
+                 - params.sigma_n * torch.log(dot3(guide.normal, g[:, 1:4]).clamp(1e-8, 1.0)))
+            w = torch.exp(-e) * g[:, 4:5] * hit
             num = num + w * q[:, 0:5]
             den = den + w
     num_i, num_m = (num / den).split([3, 2], 1)
