@@ -197,12 +197,13 @@ def run_benchmark(args) -> None:
     specs = []
     rows = args.rows.split(",")
     modes = ["eager"] + (["compiled"] if args.compile else [])
+    compile_methods = args.compile_methods.split(",") if args.compile_methods else methods
     if "main" in rows:
         for mode in modes:
             for size in args.sizes.split(","):
                 for m in methods:
-                    if mode == "compiled" and m.startswith("oidn-"):
-                        continue  # not torch: nothing to compile
+                    if mode == "compiled" and (m.startswith("oidn-") or m not in compile_methods):
+                        continue  # OIDN is not torch: nothing to compile
                     specs.append((m, {"method": m, "size": SIZES[size], "mode": mode}))
     if "tune" in rows:  # one tuning step of SVGF: 6 frames at 256x256, forward + backward against forward
         specs.append(("svgf tuning step", {"method": "svgf", "size": SIZES["256x256"], "mode": "eager", "tune": True,
@@ -364,6 +365,7 @@ def main() -> None:
     ap.add_argument("--warmup", type=int, default=2, help="untimed frames first (history, compilation)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--compile", action="store_true", help="also measure torch.compile'd steps")
+    ap.add_argument("--compile-methods", help="with --compile: only these methods (default: all but OIDN)")
     ap.add_argument("--rows", default="main,tune,levels,contents",
                     help="which groups: main (every method), tune (an SVGF tuning step: 6 frames at 256x256, "
                          "forward + backward vs forward), levels (A-SVGF level counts), contents (scene needs), "
