@@ -61,7 +61,7 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     frame). ``history_ok`` (B, 1, 1, 1) bool, the branch-free form: the first frame's values where it is False.
     """
     hit = demod.guide.hit
-    one = torch.ones_like(demod.illumination[:, :1])
+    one = torch.ones_like(hit)  # (B, 1, H, W) with the strides of a fresh tensor: a compiled step sees one layout
     ratio = params.firefly_ratio * samples_per_pixel(frame)  # a converged render's detail is not a firefly
     if state is None:  # first frame: no temporal work at all (the firefly clamp on the neighbourhood alone)
         sample = clamp_fireflies(demod.illumination, hit, ratio)
