@@ -38,8 +38,8 @@ def neighbour_bound(lum: Tensor) -> Tensor:
     (B, 1, H, W) (zeros outside the image).
 
     A running top three over the taps, 5 elementwise max/min per tap: the same value as sorting the 24 taps
-    (:func:`reference_neighbour_bound`, the reference), without the (B, 24, H, W) copy and the topk (340 ms at
-    1280x720 on one CPU thread, this 60 ms; under torch.compile it fuses into one loop)."""
+    (:func:`reference_neighbour_bound`, the reference), without the (B, 24, H, W) copy and the topk (889 vs 134 ms
+    at 1280x720 on one loaded CPU thread, measured in one process; under torch.compile it fuses into one loop)."""
     assert RANK == 3
     p = Padded(lum, RADIUS)
     first = second = third = torch.full_like(lum, float("-inf"))
