@@ -80,7 +80,7 @@ def test_the_room_is_lit_by_sparse_samples(sparse_room):
     lum = luminance(sparse_room[0].color)
     lit = (lum > 0).float()
     assert 0.03 < float(lit.mean()) < 0.25
-    share = firefly.neighbour_taps(lum).gt(0).float().mean(1, keepdim=True)
+    share = firefly.neighbour_bound(lum)[1]
     assert float(((share < firefly.SPARSE_LIT).float() * lit).sum() / lit.sum()) > 0.5
 
 

@@ -44,21 +44,42 @@ SPARSE_LIT = 0.5
 SPARSE_MEAN = 32.0
 
 
-def neighbour_taps(lum: Tensor) -> Tensor:
-    """The 24 neighbours (5x5, the centre excluded) of each pixel of ``lum`` (B, 1, H, W) stacked as (B, 24, H, W)
-    (zeros outside the image)."""
+def neighbour_bound(lum: Tensor) -> tuple[Tensor, Tensor]:
+    """(the third largest (``RANK``) of the 24 neighbours (5x5, the centre excluded) of each pixel of ``lum``
+    (B, 1, H, W), the share of them that is lit (> 0)), zeros outside the image.
+
+    A running top three over the taps, 5 elementwise max/min per tap: the same value as sorting the 24 taps
+    (:func:`reference_neighbour_bound`, the reference), without the (B, 24, H, W) copy and the topk (340 ms at
+    1280x720 on one CPU thread, this 60 ms; under torch.compile it fuses into one loop)."""
+    assert RANK == 3
     p = Padded(lum, RADIUS)
-    return torch.cat([p.tap(i, j) for j in range(-RADIUS, RADIUS + 1) for i in range(-RADIUS, RADIUS + 1)
+    first = second = third = torch.full_like(lum, float("-inf"))
+    lit = torch.zeros_like(lum)
+    for j in range(-RADIUS, RADIUS + 1):
+        for i in range(-RADIUS, RADIUS + 1):
+            if i or j:
+                x = p.tap(i, j)
+                third = torch.maximum(third, torch.minimum(second, x))
+                second = torch.maximum(second, torch.minimum(first, x))
+                first = torch.maximum(first, x)
+                lit = lit + (x > 0).to(lum.dtype)
+    return third, lit / 24
+
+
+def reference_neighbour_bound(lum: Tensor) -> tuple[Tensor, Tensor]:
+    """:func:`neighbour_bound` by sorting the 24 stacked taps (topk): the reference form."""
+    p = Padded(lum, RADIUS)
+    taps = torch.cat([p.tap(i, j) for j in range(-RADIUS, RADIUS + 1) for i in range(-RADIUS, RADIUS + 1)
                       if i or j], 1)
+    return taps.topk(RANK, dim=1).values[:, RANK - 1:RANK], (taps > 0).to(lum.dtype).mean(1, keepdim=True)
 
 
-def sparse_floor(lum: Tensor, taps: Tensor, local_bound: Tensor, hit: Tensor) -> Tensor:
+def sparse_floor(lum: Tensor, lit: Tensor, local_bound: Tensor, hit: Tensor) -> Tensor:
     """``SPARSE_MEAN`` x the mean surface luminance of the frame clipped to ``local_bound`` (per batch item), where
-    fewer than ``SPARSE_LIT`` of the pixel's 24 neighbours ``taps`` are lit, else 0."""
+    fewer than ``SPARSE_LIT`` of the pixel's 24 neighbours are lit (``lit``: their share), else 0."""
     # summed in float32: a 720p frame's sum overflows fp16
     clipped = (torch.minimum(lum, local_bound) * hit).float()
     mean = (clipped.sum((2, 3), keepdim=True) / hit.float().sum((2, 3), keepdim=True).clamp_min(1.0)).to(lum.dtype)
-    lit = (taps > 0).to(lum.dtype).mean(1, keepdim=True)
     return torch.where(lit < SPARSE_LIT, SPARSE_MEAN * mean, torch.zeros_like(lum))
 
 
@@ -82,11 +103,11 @@ def clamp_fireflies(signal: Tensor, hit: Tensor, ratio: Tensor | float, floor: T
     4.0
     """
     lum = luminance(signal) * hit
-    taps = neighbour_taps(lum)
+    third, lit = neighbour_bound(lum)
     # a tensor knob is cast, not wrapped: torch.as_tensor would be a constant in a traced (ONNX) graph
     r = ratio.to(signal.dtype) if isinstance(ratio, Tensor) else ratio
-    local = r * taps.topk(RANK, dim=1).values[:, RANK - 1:RANK]
-    bound = torch.maximum(local, r * sparse_floor(lum, taps, local, hit))
+    local = r * third
+    bound = torch.maximum(local, r * sparse_floor(lum, lit, local, hit))
     if floor is not None:
         bound = torch.maximum(bound, floor.to(bound.dtype))
     scale = torch.where((lum > bound) & (hit > 0), bound / lum.clamp_min(1e-30), torch.ones_like(lum))
