@@ -30,8 +30,9 @@ def material(bpy, name: str, colour, roughness: float, metallic: float = 0.0, em
     return m
 
 
-def build_demo_scene(frames: int = 4, size: tuple[int, int] = (48, 48)):
-    """Reset ``bpy`` to an empty scene and build the demo animation (frames 1..``frames``); returns the scene."""
+def reset_scene(frames: int, size: tuple[int, int], world_colour, world_strength: float = 1.0):
+    """Reset ``bpy`` to an empty Cycles scene of frames 1..``frames`` at ``size``, 1 spp (the noisy input of a
+    real-time denoiser; render-blender sets its own --spp), with a uniform world; returns (bpy, scene)."""
     import bpy
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
@@ -40,12 +41,20 @@ def build_demo_scene(frames: int = 4, size: tuple[int, int] = (48, 48)):
     scene.render.resolution_x, scene.render.resolution_y = size
     scene.render.resolution_percentage = 100
     scene.render.engine = "CYCLES"
-    scene.cycles.samples = 1  # the noisy input of a real-time denoiser (render-blender sets its own --spp)
+    scene.cycles.samples = 1
     world = bpy.data.worlds.new("world")
     if world.node_tree is None:
         world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.05, 0.06, 0.08, 1.0)
+    bg = world.node_tree.nodes["Background"]
+    bg.inputs["Color"].default_value = (*world_colour, 1.0)
+    bg.inputs["Strength"].default_value = world_strength
     scene.world = world
+    return bpy, scene
+
+
+def build_demo_scene(frames: int = 4, size: tuple[int, int] = (48, 48)):
+    """Reset ``bpy`` to an empty scene and build the demo animation (frames 1..``frames``); returns the scene."""
+    bpy, scene = reset_scene(frames, size, (0.05, 0.06, 0.08))
 
     def add(obj, material, index):
         obj.data.materials.append(material)

@@ -28,29 +28,9 @@ import sys
 import time
 from pathlib import Path
 
-from .blender_scene import material
+from .blender_scene import material, reset_scene
 
 FRAMES, SIZE = 16, (96, 96)
-
-
-def _reset(frames: int, size: tuple[int, int], world_colour, world_strength: float = 1.0):
-    import bpy
-
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, frames
-    scene.render.resolution_x, scene.render.resolution_y = size
-    scene.render.resolution_percentage = 100
-    scene.render.engine = "CYCLES"
-    scene.cycles.samples = 1
-    world = bpy.data.worlds.new("world")
-    if world.node_tree is None:
-        world.use_nodes = True
-    bg = world.node_tree.nodes["Background"]
-    bg.inputs["Color"].default_value = (*world_colour, 1.0)
-    bg.inputs["Strength"].default_value = world_strength
-    scene.world = world
-    return bpy, scene
 
 
 def _add(bpy, name: str, material):
@@ -92,7 +72,7 @@ def _key_every_frame(scene, frames: int, pose) -> None:
 
 def build_interior(frames: int = FRAMES, size: tuple[int, int] = SIZE):
     """The closed room of the module docstring; returns the scene."""
-    bpy, scene = _reset(frames, size, (0.0, 0.0, 0.0), 0.0)
+    bpy, scene = reset_scene(frames, size, (0.0, 0.0, 0.0), 0.0)
     half, height = 3.0, 3.0
     walls = [  # (name, location, rotation, colour): every plane's normal faces into the room
         ("ceiling", (0, 0, height), (math.pi, 0, 0), (0.8, 0.8, 0.8)),
@@ -130,7 +110,7 @@ def build_interior(frames: int = FRAMES, size: tuple[int, int] = SIZE):
 
 def build_metal_table(frames: int = FRAMES, size: tuple[int, int] = SIZE):
     """The metal table of the module docstring; returns the scene."""
-    bpy, scene = _reset(frames, size, (0.45, 0.55, 0.7), 0.8)
+    bpy, scene = reset_scene(frames, size, (0.45, 0.55, 0.7), 0.8)
     bpy.ops.mesh.primitive_plane_add(size=20.0, location=(0, 0, 0))
     _add(bpy, "floor", material(bpy, "floor", (0.3, 0.3, 0.32), 0.9))
     bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0, 0, 0.74))
@@ -171,7 +151,7 @@ def build_metal_table(frames: int = FRAMES, size: tuple[int, int] = SIZE):
 
 def build_lamps(frames: int = FRAMES, size: tuple[int, int] = SIZE):
     """The dark room with small lamps of the module docstring; returns the scene."""
-    bpy, scene = _reset(frames, size, (0.0, 0.0, 0.0), 0.0)
+    bpy, scene = reset_scene(frames, size, (0.0, 0.0, 0.0), 0.0)
     bpy.ops.mesh.primitive_plane_add(size=10.0, location=(0, 0, 0))
     _add(bpy, "floor", material(bpy, "floor", (0.5, 0.5, 0.5), 0.35))
     bpy.ops.mesh.primitive_plane_add(size=10.0, location=(0, 2.5, 2.5), rotation=(math.pi / 2, 0, 0))
