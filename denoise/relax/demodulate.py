@@ -33,13 +33,24 @@ class Signals:
     compute_dtype: torch.dtype
 
 
-def demodulation_factors(albedo: Tensor, f_env: Tensor, roughness: Tensor) -> tuple[Tensor, Tensor]:
-    """NRD: diffuse lerp(0.02, 1, (1 - F_env) albedo), specular lerp(0.02, 1, F_env lerp(0.1, 1, r)).
+def demodulation_factors(albedo: Tensor, f_env: Tensor, roughness: Tensor, nrd: bool = True
+                         ) -> tuple[Tensor, Tensor]:
+    """The (diffuse, specular) demodulation factors.
 
-    F_env is format v1's ``specular_albedo`` (the directional albedo of the specular lobe); the 0.02 floor keeps
-    black surfaces filterable and the exact inverse in :func:`..common.modulation.remodulate` keeps energy.
+    ``nrd`` (setting ``nrd_factors``, the default): NRD's per-lobe factors, diffuse lerp(0.02, 1, (1 - F_env)
+    albedo), specular lerp(0.02, 1, F_env lerp(0.1, 1, r)); F_env is format v1's ``specular_albedo`` (the
+    directional albedo of the specular lobe) and the 0.02 floor keeps black surfaces filterable. Else both signals
+    are divided by the surface's total directional albedo, albedo + F_env (floored at ``DEMOD_EPS`` by the
+    division), the factor SVGF and A-SVGF use. Reprojection and the a-trous mix demodulated values across pixels and
+    remodulate them with another pixel's factor, which keeps energy only where a signal is proportional to its
+    factor. On the project's renders the per-lobe factors are (the total factor leaves texture in the signals, which
+    the a-trous blurs); on the real-scene split they are not: ReLAX's temporal accumulation alone kept 0.976 of the
+    classroom's energy with them, 1.017 with the total factor (docs/DENOISERS.md "ReLAX demodulation").
     """
-    return lerp(0.02, 1.0, (1 - f_env) * albedo), lerp(0.02, 1.0, f_env * lerp(0.1, 1.0, roughness))
+    if nrd:
+        return lerp(0.02, 1.0, (1 - f_env) * albedo), lerp(0.02, 1.0, f_env * lerp(0.1, 1.0, roughness))
+    total = albedo + f_env
+    return total, total
 
 
 def reconstruct_hitdist(hitdist: Tensor, hit: Tensor) -> Tensor:
@@ -51,9 +62,9 @@ def reconstruct_hitdist(hitdist: Tensor, hit: Tensor) -> Tensor:
     return torch.where(valid > 0, hitdist, s / n.clamp_min(1)) * hit
 
 
-def demodulate_signals(frame: Frame, max_radiance: float) -> Signals:
-    """Read the frame into ReLAX's signals. Without ``specular`` (contents.specular false) the diffuse signal is
-    colour minus emission and the whole specular path is skipped."""
+def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = True) -> Signals:
+    """Read the frame into ReLAX's signals (``nrd_factors``: :func:`demodulation_factors`). Without ``specular``
+    (contents.specular false) the diffuse signal is colour minus emission and the whole specular path is skipped."""
     frame.require("color", "depth", "normal", "position")
     dtype = frame.color.dtype
     compute_dtype = precision.compute_dtype(dtype)
@@ -69,7 +80,7 @@ def demodulate_signals(frame: Frame, max_radiance: float) -> Signals:
         f_env = sanitize_albedo(frame.specular_albedo.to(compute_dtype))
     else:
         f_env = torch.full_like(color, 0.04)  # dielectric F0 when the producer gives none
-    fd, fs = demodulation_factors(albedo, f_env, rough)
+    fd, fs = demodulation_factors(albedo, f_env, rough, nrd_factors)
     one = torch.ones_like(color)
     fd, fs = torch.where(hit > 0, fd, one), torch.where(hit > 0, fs, one)
     rest = color if emission is None else (color - emission).clamp_min(0)

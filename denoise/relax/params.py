@@ -93,6 +93,10 @@ class RelaxParams(ParamsBase):
                                       "reflector", "NRD ApplyThinLensEquation, RELAX_TemporalAccumulation")
     lobe_angle_slack_deg: float = setting(0.15, "extra degrees added to the lobe half-angle (mirrors keep 1 px)",
                                           "NRD specularLobeAngleSlack 0.15", (0.0, 90.0))
+    nrd_factors: bool = setting(True, "demodulate by NRD's per-lobe factors (diffuse lerp(0.02, 1, (1 - F) albedo), "
+                                "specular lerp(0.02, 1, F lerp(0.1, 1, r))); false: both signals by albedo + "
+                                "specular_albedo, SVGF's factor (keeps the real scenes' energy, blurs texture on the "
+                                "project's renders: docs/DENOISERS.md 'ReLAX demodulation')", "NRD")
     supersample_factors: bool = setting(True, "remodulate with the factors and emission accumulated over frames "
                                         "(their pixel-area average under jitter) instead of this frame's sample",
                                         "this project (NRD: this frame's, set false)")
