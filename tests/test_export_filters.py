@@ -238,6 +238,7 @@ def test_relax_graph_fed_no_split_equals_the_torch_step_without_specular(conform
         buf = {n: getattr(f, n) for n in step.frames if getattr(f, n) is not None}
         buf["diffuse"] = (buf["color"] - buf["emission"]).clamp_min(0)
         buf["specular"] = torch.zeros_like(buf["color"])
+        buf["gradient_samples"] = torch.zeros_like(buf["color"])  # the room has none: confidence 1
         buf["specular_hitdist"] = torch.zeros_like(buf["depth"])
         knobs = [getattr(step, f"knob_{k}") for k in step.knobs]
         with torch.no_grad():
@@ -281,7 +282,8 @@ def test_filter_graph_passes_full_check_and_documents_its_state(method, exported
     if method == "relax":
         assert layout["prev_diffuse"]["shape"] == ["B", 9, "H", "W"] and "prev_specular" in layout
         assert "frame_index" in inputs and meta["frame_index"] and settings["atrous_iterations"] == 5
-        assert set(json.loads(meta["optional_inputs"])) == {"emission", "motion"}
+        # gradient_samples: the history confidence (zeros: confidence 1, the torch step without them)
+        assert set(json.loads(meta["optional_inputs"])) == {"emission", "motion", "gradient_samples"}
 
 
 @pytest.mark.parametrize("method", METHODS)

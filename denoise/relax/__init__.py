@@ -12,10 +12,13 @@ GRAPH_INPUTS = GraphInputs(
     frame=("color", "albedo", "specular_albedo", "emission", "normal", "depth", "position", "motion", "roughness",
            "diffuse", "specular", "diffuse_hitdist", "specular_hitdist"),
     optional=("emission", "motion"),
-    normalisation="linear HDR radiance in and out; diffuse and specular demodulated by NRD's factors "
+    normalisation="linear HDR radiance in and out; diffuse and specular demodulated inside by NRD's factors "
                   "lerp(0.02, 1, (1 - specular_albedo) albedo) and lerp(0.02, 1, specular_albedo lerp(0.1, 1, "
-                  "roughness)) inside",
+                  "roughness)) (nrd_factors true), else both by albedo + specular_albedo",
     frame_index=True,
+    # the history confidence's buffer (optional: zeros mean no gradient sample, confidence 1, as the torch step
+    # without them)
+    extra=lambda params: (("gradient_samples",), ("gradient_samples",)) if params.history_confidence else ((), ()),
     # measured: the torch.export graph differed from the torch step by up to 4e2 (history) at 24x20 (0.9 at its own
     # export size with unscaled radii); not investigated further, the trace is exact
     torch_export="ReLAX exports through the TorchScript trace only (dynamo=False): torch.onnx's torch.export path "

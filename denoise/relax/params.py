@@ -115,6 +115,19 @@ class RelaxParams(ParamsBase):
                                            "this image height and scale by H / it (0: unscaled); at 96x96 the "
                                            "unscaled radii blur a third of the image", "this project (NRD: "
                                            "unscaled, set 0; docs/DENOISERS.md 'ReLAX defaults')", (0, 8640))
+    history_confidence: bool = setting(True, "where the frame carries gradient_samples (format v1), both histories "
+                                       "are capped at max accumulated frames x (1 - lambda), lambda A-SVGF's "
+                                       "temporal-gradient chain (NRD's IN_DIFF/SPEC_CONFIDENCE inputs)",
+                                       "NRD RELAX_TemporalAccumulation (gHasHistoryConfidence); the confidence "
+                                       "from Schied et al. 2018 / Q2RTX gradients (denoise/asvgf/gradients.py)")
+    gradient_tolerance: float = setting(0.0, "history_confidence: abs(delta) below this (luminance units) is noise, "
+                                        "not change (a setting here: the conformance renders have no gradient "
+                                        "samples to tune it on)", "A-SVGF's (0 = the paper)", (0.0, 10.0))
+    gradient_iterations: int = setting(3, "history_confidence: a-trous iterations on the 1/3-res gradients",
+                                       "A-SVGF's", (0, 6))
+    lambda_max_3x3: bool = setting(True, "history_confidence: dilate lambda by its 3x3 low-res max", "Q2RTX")
+    gradient_sigma_n: float = setting(128.0, "history_confidence: the gradient a-trous' normal exponent",
+                                      "A-SVGF's sigma_n default", (1.0, 512.0))
     variance_of_mean: bool = setting(True, "the a-trous luminance weight uses the variance of the accumulated "
                                      "mean (moment variance / h) instead of a single sample's",
                                      "this project (NRD: per-sample, set false; docs/DENOISERS.md 'ReLAX defaults')")

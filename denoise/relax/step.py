@@ -5,12 +5,14 @@ scene has it). The firefly clamp reads the reprojected histories, so they are re
 from __future__ import annotations
 
 import dataclasses
+from types import SimpleNamespace
 
 import torch
 from torch import Tensor
 
 from rtdenoise.frame import Frame
 
+from ..asvgf.gradients import forward_gradient_lambda
 from ..common.precision import storer
 from ..common.checks import check_frame
 from ..common.firefly import clamp_fireflies, history_bound
@@ -42,6 +44,9 @@ def channels(contents, present) -> list[str]:
         names.remove("diffuse")  # colour - emission is the whole (diffuse) signal
     if contents is None or contents.emission:
         names += ["emission", "object_id"]  # object_id: the emission history's per-surface read
+    if contents is None or contents.moving_objects or contents.changing_lights or (
+            contents.specular and contents.moving_camera):
+        names.append("gradient_samples")  # the history confidence (as A-SVGF's gradients: where shading can change)
     return [n for n in names if n in present]
 
 
@@ -68,12 +73,24 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
     histories = None if state is None else reproject_histories(frame, s, state, params)
     s = clamp_signal_fireflies(s, histories, params, ok, samples_per_pixel(frame))
     diff, spec = prepass_signals(frame, s, params)
-    d_pack, s_pack = temporal(diff, spec, histories, params)
+    d_pack, s_pack = temporal(diff, spec, histories, params, history_confidence(frame, s, state, params))
     if ok is not None:
         d_pack = select_history(ok, d_pack, fresh(diff))
         s_pack = None if s_pack is None else select_history(ok, s_pack, fresh(spec))
     return filter_and_remodulate(frame, s, d_pack, s_pack, params, None if state is None else state.factors, ok,
                                  (diff, spec), None if state is None else state.prev)
+
+
+def history_confidence(frame: Frame, s: Signals, state, params: RelaxParams) -> Tensor | None:
+    """1 - lambda of A-SVGF's temporal-gradient chain from this frame's ``gradient_samples`` (denoise/asvgf/
+    gradients.py: shading change of the same surface point, on this frame's grid), NRD's history confidence; None
+    without them (or ``history_confidence`` off, or a first frame)."""
+    if state is None or frame.gradient_samples is None or not params.history_confidence:
+        return None
+    chain = SimpleNamespace(gradient_iterations=params.gradient_iterations, sigma_n=params.gradient_sigma_n,
+                            gradient_tolerance=params.gradient_tolerance, lambda_max_3x3=params.lambda_max_3x3)
+    lam = forward_gradient_lambda(frame.gradient_samples, s.guide, chain, params.max_radiance)
+    return 1 - lam
 
 
 def clamp_signal_fireflies(s: Signals, histories, params: RelaxParams, history_ok: Tensor | None,

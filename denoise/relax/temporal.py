@@ -127,14 +127,19 @@ def curvature_along_motion(g, cam: Tensor, motion: Tensor) -> Tensor:
 
 
 def accumulate(current: Tensor, hist: Tensor, conf: Tensor, max_frames: int, fast_frames: int,
-               moments_at_slow_rate: bool = True) -> Tensor:
+               moments_at_slow_rate: bool = True, confidence: Tensor | None = None) -> Tensor:
     """Slow = lerp(hist, cur, 1 / h), h = min(h + 1, max) (1 after a reset); fast the same capped at fast_frames;
     moments (L, L^2) at the slow rate (NRD keeps the 2nd moment in the slow history) or the fast one. Returns the
-    packed (slow 3, fast 3, moments 2, h 1)."""
+    packed (slow 3, fast 3, moments 2, h 1). ``confidence`` (B, 1, H, W) in [0, 1] (None: 1): NRD's history
+    confidence, both caps scaled by it (never below 1 frame): 0 takes this frame's input alone."""
     one = torch.ones_like(conf)
-    h = conf * torch.clamp(history(hist).clamp_min(0) + 1, max=float(max_frames)) + (1 - conf) * one
+    cap, cap_fast = float(max_frames), float(fast_frames)
+    if confidence is not None:
+        cap = (confidence * max_frames).clamp_min(1.0)
+        cap_fast = (confidence * fast_frames).clamp_min(1.0)
+    h = conf * torch.clamp(history(hist).clamp_min(0) + 1, max=cap) + (1 - conf) * one
     a = 1 / h
-    a_fast = torch.maximum(a, one / fast_frames)
+    a_fast = torch.maximum(a, one / cap_fast)
     lum = luminance(current)
     slow_colour = lerp(slow(hist), current, a)
     fast_colour = lerp(fast(hist), current, a_fast)
@@ -183,17 +188,19 @@ def reproject_histories(frame: Frame, s: Signals, state, params
     return hist[:, :CHANNELS], conf, sh, sc
 
 
-def temporal(diffuse: Tensor, specular: Tensor | None, histories, params) -> tuple[Tensor, Tensor | None]:
+def temporal(diffuse: Tensor, specular: Tensor | None, histories, params, confidence: Tensor | None = None
+             ) -> tuple[Tensor, Tensor | None]:
     """Accumulate both signals into their reprojected ``histories`` (:func:`reproject_histories`; None on a first
-    frame: no temporal work); returns the packed histories (B, 9, H, W) (specular None when absent)."""
+    frame: no temporal work); returns the packed histories (B, 9, H, W) (specular None when absent).
+    ``confidence``: the history confidence of both signals (:func:`accumulate`; None: full)."""
     if histories is None:
         return fresh(diffuse), None if specular is None else fresh(specular)
     dh, dc, sh, sc = histories
     d = accumulate(diffuse, dh, dc, params.max_accumulated_frames_diffuse, params.fast_history_frames,
-                   params.moments_at_slow_rate)
+                   params.moments_at_slow_rate, confidence)
     if specular is None:
         return d, None
     if sh is None:
         return d, fresh(specular)
     return d, accumulate(specular, sh, sc, params.max_accumulated_frames_specular, params.fast_history_frames,
-                         params.moments_at_slow_rate)
+                         params.moments_at_slow_rate, confidence)
