@@ -1,38 +1,61 @@
 method: relax
 params:
-  phi_luminance_diffuse: 2.115032
-  phi_luminance_specular: 2.33559
-  lobe_angle_fraction: 0.5902739
-  roughness_fraction: 0.2515527
-  depth_threshold: 0.005682556
-  clamp_sigma_scale: 2.0
+  phi_luminance_diffuse: 2.413274
+  phi_luminance_specular: 2.943937
+  lobe_angle_fraction: 0.73847
+  roughness_fraction: 0.2522784
+  depth_threshold: 0.005125657
+  clamp_sigma_scale: 0.9271801
+  antilag_acceleration: 0.5943223
+  antilag_reset: 0.7350175
+  antilag_spatial_sigma_scale: 4.5
+  antilag_temporal_sigma_scale: 0.5
   factor_alpha: 0.1
-  factor_box_sigma: 1.042532
+  factor_box_sigma: 1.05901
   min_hit_distance_weight: 0.1
   depth_tolerance: 10.0
   normal_tolerance: 16.0
+  firefly_ratio: 2.5
+  firefly_sigma: 5.0
   max_accumulated_frames_diffuse: 30
   max_accumulated_frames_specular: 30
   fast_history_frames: 6
+  moments_at_slow_rate: true
   history_fix_frames: 3
   history_fix_stride: 14.0
   prepass_radius_diffuse: 0.0
   prepass_radius_specular: 0.0
   atrous_iterations: 5
+  lobe_fraction_per_step: true
   symmetric_luminance_weight: true
   young_spatial_frames: 1
   anti_firefly: false
   virtual_motion: true
+  virtual_hitdist_min_3x3: true
+  virtual_curvature: true
   lobe_angle_slack_deg: 0.15
+  nrd_factors: true
   supersample_factors: true
   factors_at_output: true
+  emission_minmax_box: true
+  emission_surface_motion: 2.0
+  emission_sample_hold: true
+  emission_hold_clamp: true
   temperature: 0.0
   fallback_3x3: true
+  history_at_sample: false
   radius_reference_height: 1080
+  history_confidence: true
+  gradient_tolerance: 0.0
+  gradient_iterations: 3
+  lambda_max_3x3: true
+  gradient_sigma_n: 128.0
   variance_of_mean: true
   max_radiance: 65504.0
 tuning:
   learned:
+  - antilag_acceleration
+  - antilag_reset
   - clamp_sigma_scale
   - depth_threshold
   - factor_box_sigma
@@ -59,312 +82,354 @@ tuning:
     clamp_sigma_scale:
     - 0.5
     - 10.0
+    antilag_acceleration:
+    - 0.0
+    - 1.0
+    antilag_reset:
+    - 0.0
+    - 1.0
     factor_box_sigma:
     - 0.0
     - 15.0
   validation:
     default:
       diffuse_box_x1:
-        psnr: 30.548150181770325
-        ssim: 0.9001476429402828
-        relmse: 0.0439814401906915
-        temporal: 0.01525388037165006
+        psnr: 30.54181671142578
+        ssim: 0.8959338814020157
+        relmse: 0.04446369031211361
+        temporal: 0.015139382953445116
+        energy: 0.9923198234379524
+        halo_db: 8.500679319009146
+        edge_hue: 4.753699881105405
       glossy_gallery_x1:
-        psnr: 24.69030511379242
-        ssim: 0.858337577432394
-        relmse: 0.3239141134545207
-        temporal: 0.026373004044095674
+        psnr: 25.09901261329651
+        ssim: 0.8677028976380825
+        relmse: 0.27671945933252573
+        temporal: 0.024653714274366696
+        energy: 0.9779929662194468
+        halo_db: 6.899311798574734
+        edge_hue: 4.524603800001188
       mirror_glass_x1:
-        psnr: 25.929958701133728
-        ssim: 0.6619334854185581
-        relmse: 0.1118706064298749
-        temporal: 0.03236931065718333
+        psnr: 25.413078784942627
+        ssim: 0.677808128297329
+        relmse: 0.07856854074634612
+        temporal: 0.03162918947637081
+        energy: 0.9255241182257987
+        halo_db: 3.671359394813409
+        edge_hue: 5.3765225116967885
       small_lights_x1:
-        psnr: 28.27046048641205
-        ssim: 0.7918576300144196
-        relmse: 53.0725267957896
-        temporal: 0.020977443705002468
+        psnr: 28.254220962524414
+        ssim: 0.797545537352562
+        relmse: 88.81434581091162
+        temporal: 0.02000679448246956
+        energy: 0.9266578229625537
+        halo_db: 11.529756865950427
+        edge_hue: 5.710711898962236
       disocclusion_x1:
-        psnr: 24.634103655815125
-        ssim: 0.6949387192726135
-        relmse: 0.7142135933972895
-        temporal: 0.036072054877877235
+        psnr: 24.651018857955933
+        ssim: 0.6961063779890537
+        relmse: 0.6911943256855011
+        temporal: 0.03589819284776847
+        energy: 0.9761660045689844
+        halo_db: 8.631815972701883
+        edge_hue: 2.199874501131392
       light_switch_x1:
-        psnr: 23.45379114151001
-        ssim: 0.753046415746212
-        relmse: 0.4600762228947133
-        temporal: 0.028473283847173056
+        psnr: 28.141543745994568
+        ssim: 0.8117917440831661
+        relmse: 0.22095150174573064
+        temporal: 0.021556757328410944
+        energy: 0.995125766145595
+        halo_db: 11.702286642401841
+        edge_hue: 3.856478959403637
     tuned:
       diffuse_box_x1:
-        psnr: 30.5449081659317
-        ssim: 0.9006792604923248
-        relmse: 0.044093030504882336
-        temporal: 0.015185550351937612
+        psnr: 30.737216353416443
+        ssim: 0.9022654928267002
+        relmse: 0.043476873834151775
+        temporal: 0.01471506127466758
+        energy: 0.991434683475699
+        halo_db: 8.790161442648262
+        edge_hue: 4.833108073892206
       glossy_gallery_x1:
-        psnr: 24.670665740966797
-        ssim: 0.8578980341553688
-        relmse: 0.32682121731340885
-        temporal: 0.026276994744936624
+        psnr: 25.27035140991211
+        ssim: 0.8691687509417534
+        relmse: 0.27024414809420705
+        temporal: 0.024174864590168
+        energy: 0.9756153279462607
+        halo_db: 7.093772873391604
+        edge_hue: 4.58759596042689
       mirror_glass_x1:
-        psnr: 25.965222120285034
-        ssim: 0.6646792441606522
-        relmse: 0.11020051641389728
-        temporal: 0.032117120921611786
+        psnr: 25.3135324716568
+        ssim: 0.6791592575609684
+        relmse: 0.0797823288012296
+        temporal: 0.031156087418397267
+        energy: 0.9235076255126166
+        halo_db: 3.634712088509018
+        edge_hue: 5.460232745886972
       small_lights_x1:
-        psnr: 28.27729058265686
-        ssim: 0.793894674628973
-        relmse: 54.76444145361893
-        temporal: 0.02077165717879931
+        psnr: 28.21640110015869
+        ssim: 0.801486898213625
+        relmse: 88.81287792546209
+        temporal: 0.01975516453385353
+        energy: 0.9250228285171794
+        halo_db: 11.497878137708629
+        edge_hue: 5.746327838506309
       disocclusion_x1:
-        psnr: 24.635613799095154
-        ssim: 0.6952260658144951
-        relmse: 0.7112939548678696
-        temporal: 0.03602893464267254
+        psnr: 24.732118129730225
+        ssim: 0.6979119293391705
+        relmse: 0.6891799233853817
+        temporal: 0.0356766531864802
+        energy: 0.976804778938574
+        halo_db: 8.727234770243072
+        edge_hue: 2.2595650053016123
       light_switch_x1:
-        psnr: 23.4337215423584
-        ssim: 0.7546569816768169
-        relmse: 0.45917346118949354
-        temporal: 0.028333591048916182
+        psnr: 28.4278005361557
+        ssim: 0.8269567489624023
+        relmse: 0.22043560515157878
+        temporal: 0.020452844289441902
+        energy: 0.9949501688078933
+        halo_db: 12.11603533316515
+        edge_hue: 4.234719251047879
   history:
   - step: 1
-    loss: 0.03222404047846794
+    loss: 0.031669653952121735
     skipped: false
   - step: 2
-    loss: 0.02547295391559601
+    loss: 0.024927061051130295
     skipped: false
   - step: 3
-    loss: 0.07031399011611938
+    loss: 0.030084483325481415
     skipped: false
   - step: 4
-    loss: 0.02544092759490013
+    loss: 0.024830620735883713
     skipped: false
   - step: 5
-    loss: 0.03078523650765419
+    loss: 0.030826037749648094
     skipped: false
   - step: 6
-    loss: 0.0221090167760849
+    loss: 0.0217340849339962
     skipped: false
   - step: 7
-    loss: 0.030287066474556923
+    loss: 0.03054085746407509
     skipped: false
   - step: 8
-    loss: 0.04443107545375824
+    loss: 0.04528487101197243
     skipped: false
   - step: 9
-    loss: 0.023123040795326233
+    loss: 0.022578176110982895
     skipped: false
   - step: 10
-    loss: 0.027202749624848366
+    loss: 0.026960033923387527
     skipped: false
   - step: 11
-    loss: 0.023892732337117195
+    loss: 0.022648807615041733
     skipped: false
   - step: 12
-    loss: 0.03090900182723999
+    loss: 0.02967236004769802
     skipped: false
   - step: 13
-    loss: 0.05065217241644859
+    loss: 0.050604209303855896
     skipped: false
   - step: 14
-    loss: 0.022097887471318245
+    loss: 0.02173674665391445
     skipped: false
   - step: 15
-    loss: 0.027804231271147728
+    loss: 0.027668505907058716
     skipped: false
   - step: 16
-    loss: 0.022095870226621628
+    loss: 0.021733762696385384
     skipped: false
   - step: 17
-    loss: 0.03218325972557068
+    loss: 0.03102613054215908
     skipped: false
   - step: 18
-    loss: 0.029434164986014366
+    loss: 0.029225153848528862
     skipped: false
   - step: 19
-    loss: 0.023097332566976547
+    loss: 0.022575978189706802
     skipped: false
   - step: 20
-    loss: 0.025047559291124344
+    loss: 0.02312636375427246
     skipped: false
   - step: 21
-    loss: 0.03248123824596405
+    loss: 0.03171428665518761
     skipped: false
   - step: 22
-    loss: 0.044869523495435715
+    loss: 0.04495491087436676
     skipped: false
   - step: 23
-    loss: 0.06003802642226219
+    loss: 0.026701295748353004
     skipped: false
   - step: 24
-    loss: 0.026165904477238655
+    loss: 0.02516620047390461
     skipped: false
   - step: 25
-    loss: 0.0394819937646389
+    loss: 0.0388311892747879
     skipped: false
   - step: 26
-    loss: 0.030767938122153282
+    loss: 0.02927011251449585
     skipped: false
   - step: 27
-    loss: 0.027582835406064987
+    loss: 0.02692759782075882
     skipped: false
   - step: 28
-    loss: 0.030754754319787025
+    loss: 0.03062063828110695
     skipped: false
   - step: 29
-    loss: 0.03075883351266384
+    loss: 0.03061109222471714
     skipped: false
   - step: 30
-    loss: 0.04411788284778595
+    loss: 0.04512632265686989
     skipped: false
   - step: 31
-    loss: 0.021924519911408424
+    loss: 0.02150293067097664
     skipped: false
   - step: 32
-    loss: 0.04235074296593666
+    loss: 0.04193011671304703
     skipped: false
   - step: 33
-    loss: 0.030606327578425407
+    loss: 0.03038262203335762
     skipped: false
   - step: 34
-    loss: 0.032056815922260284
+    loss: 0.03120395727455616
     skipped: false
   - step: 35
-    loss: 0.02777058258652687
+    loss: 0.0275333933532238
     skipped: false
   - step: 36
-    loss: 0.026100661605596542
+    loss: 0.025028899312019348
     skipped: false
   - step: 37
-    loss: 0.027760693803429604
+    loss: 0.027520235627889633
     skipped: false
   - step: 38
-    loss: 0.032082974910736084
+    loss: 0.031192010268568993
     skipped: false
   - step: 39
-    loss: 0.02609080635011196
+    loss: 0.02503170259296894
     skipped: false
   - step: 40
-    loss: 0.030048010870814323
+    loss: 0.0298154316842556
     skipped: false
   - step: 41
-    loss: 0.02702772617340088
+    loss: 0.02643927000463009
     skipped: false
   - step: 42
-    loss: 0.03057611733675003
+    loss: 0.030346550047397614
     skipped: false
   - step: 43
-    loss: 0.03129962831735611
+    loss: 0.030379589647054672
     skipped: false
   - step: 44
-    loss: 0.06016935035586357
+    loss: 0.026410771533846855
     skipped: false
   - step: 45
-    loss: 0.031292859464883804
+    loss: 0.030355539172887802
     skipped: false
   - step: 46
-    loss: 0.025027966126799583
+    loss: 0.023128636181354523
     skipped: false
   - step: 47
-    loss: 0.024422189220786095
+    loss: 0.023611735552549362
     skipped: false
   - step: 48
-    loss: 0.030781522393226624
+    loss: 0.02907593920826912
     skipped: false
   - step: 49
-    loss: 0.029651258140802383
+    loss: 0.029496870934963226
     skipped: false
   - step: 50
-    loss: 0.050573017448186874
+    loss: 0.050382427871227264
     skipped: false
   - step: 51
-    loss: 0.027618668973445892
+    loss: 0.026874203234910965
     skipped: false
   - step: 52
-    loss: 0.03960060700774193
+    loss: 0.0390387624502182
     skipped: false
   - step: 53
-    loss: 0.029155824333429337
+    loss: 0.028750643134117126
     skipped: false
   - step: 54
-    loss: 0.02453509345650673
+    loss: 0.023633291944861412
     skipped: false
   - step: 55
-    loss: 0.03003638982772827
+    loss: 0.029791750013828278
     skipped: false
   - step: 56
-    loss: 0.029158443212509155
+    loss: 0.0287457425147295
     skipped: false
   - step: 57
-    loss: 0.06009651720523834
+    loss: 0.02628565952181816
     skipped: false
   - step: 58
-    loss: 0.026139451190829277
+    loss: 0.02515403926372528
     skipped: false
   - step: 59
-    loss: 0.04483291879296303
+    loss: 0.04489235207438469
     skipped: false
   - step: 60
-    loss: 0.02831987664103508
+    loss: 0.027688730508089066
     skipped: false
   - step: 61
-    loss: 0.040827859193086624
+    loss: 0.03991091623902321
     skipped: false
   - step: 62
-    loss: 0.02208643965423107
+    loss: 0.021732619032263756
     skipped: false
   - step: 63
-    loss: 0.030042611062526703
+    loss: 0.02977626584470272
     skipped: false
   - step: 64
-    loss: 0.029412487521767616
+    loss: 0.029170429334044456
     skipped: false
   - step: 65
-    loss: 0.030040709301829338
+    loss: 0.029774261638522148
     skipped: false
   - step: 66
-    loss: 0.04416174441576004
+    loss: 0.04510538652539253
     skipped: false
   - step: 67
-    loss: 0.044158391654491425
+    loss: 0.04510408267378807
     skipped: false
   - step: 68
-    loss: 0.04482381418347359
+    loss: 0.04487477242946625
     skipped: false
   - step: 69
-    loss: 0.031714342534542084
+    loss: 0.03202271834015846
     skipped: false
   - step: 70
-    loss: 0.02917126566171646
+    loss: 0.02876337617635727
     skipped: false
   - step: 71
-    loss: 0.03066064789891243
+    loss: 0.030546901747584343
     skipped: false
   - step: 72
-    loss: 0.04486295208334923
+    loss: 0.04328281432390213
     skipped: false
   - step: 73
-    loss: 0.030568961054086685
+    loss: 0.030319027602672577
     skipped: false
   - step: 74
-    loss: 0.04938105493783951
+    loss: 0.04888114705681801
     skipped: false
   - step: 75
-    loss: 0.03248314559459686
+    loss: 0.031652748584747314
     skipped: false
   - step: 76
-    loss: 0.029060492292046547
+    loss: 0.02865522727370262
     skipped: false
   - step: 77
-    loss: 0.0441180095076561
+    loss: 0.04509665071964264
     skipped: false
   - step: 78
-    loss: 0.026086334139108658
+    loss: 0.025016164407134056
     skipped: false
   - step: 79
-    loss: 0.029409054666757584
+    loss: 0.02843005396425724
     skipped: false
   - step: 80
-    loss: 0.021891340613365173
+    loss: 0.02150830067694187
     skipped: false
   config:
     method: relax
@@ -375,6 +440,8 @@ tuning:
     - roughness_fraction
     - depth_threshold
     - clamp_sigma_scale
+    - antilag_acceleration
+    - antilag_reset
     - factor_box_sigma
     bounds: {}
     init: null
@@ -422,6 +489,8 @@ tuning:
       temporal_form: motion_compensated
       temporal_distance: l1
       ssim_window: 11
+      energy_weight: 0.0
+      energy_block: 8
       perceptual_weight: 0.0
       perceptual_kind: flip
       flip_ppd: 67.02064327658225
