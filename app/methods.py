@@ -242,8 +242,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    "TAA pass, as an engine runs it; docs/DENOISERS.md)")
     p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: torch's default)")
     p.add_argument("--compile", action="store_true", help="classical methods: run the step torch.compile'd "
-                   "(CPU: 3-4x faster per frame at 720p, after 1-3 min of compilation, cached on disk by Inductor; "
-                   "run.json's compile_s; docs/ENGINE.md)")
+                   "(CPU: SVGF and A-SVGF about 2x faster per frame at 720p after 4-5 min of compilation, "
+                   "measured 2026-12-18; cached on disk by Inductor; run.json's compile_s; docs/ENGINE.md)")
 
 
 def run(args: argparse.Namespace) -> int:

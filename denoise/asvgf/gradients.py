@@ -15,6 +15,8 @@ Two gradient sources (``ASVGFParams.forward_gradients`` picks where a sequence h
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import torch
 import torch.nn.functional as F
 from torch import Tensor
@@ -26,6 +28,23 @@ from ..common.taps import Padded
 from ..common.weights import normal_power
 
 STRATUM = 3
+
+
+@dataclass(frozen=True)
+class GradientChain:
+    """What the chain from gradients to lambda reads: the low-res a-trous ``iterations`` and its normal exponent
+    ``sigma_n``, the noise ``tolerance`` on |delta|, ``dilate`` (lambda's 3x3 max). A-SVGF fills it from its params
+    (:meth:`of_asvgf`), ReLAX's history confidence from its own settings."""
+
+    iterations: int
+    sigma_n: Tensor | float
+    tolerance: Tensor | float
+    dilate: bool
+
+    @classmethod
+    def of_asvgf(cls, params) -> "GradientChain":
+        return cls(int(params.gradient_iterations), params.sigma_n, params.gradient_tolerance,
+                   bool(params.lambda_max_3x3))
 
 
 def _strata(x: Tensor) -> Tensor:
@@ -114,18 +133,19 @@ def to_full_res(lam: Tensor, size: tuple[int, int]) -> Tensor:
     return lam.index_select(-2, rows).index_select(-1, cols)
 
 
-def gradient_lambda(reshade: Tensor, prev_lum: Tensor, prev: PrevGeometry, params, max_radiance: float) -> Tensor:
+def gradient_lambda(reshade: Tensor, prev_lum: Tensor, prev: PrevGeometry, chain: GradientChain,
+                    max_radiance: float) -> Tensor:
     """The whole gradient chain: (B, 1, H, W) lambda on the previous frame's grid."""
     from ..common.color import sanitize_radiance
 
     l_re = luminance(sanitize_radiance(reshade.to(prev_lum.dtype), max_radiance))
     grad, geo = sample_gradients(l_re, prev_lum, prev)
-    grad = filter_gradients(grad, geo, int(params.gradient_iterations), params.sigma_n)
-    lam = antilag_lambda(grad, params.gradient_tolerance, params.lambda_max_3x3)
+    grad = filter_gradients(grad, geo, chain.iterations, chain.sigma_n)
+    lam = antilag_lambda(grad, chain.tolerance, chain.dilate)
     return to_full_res(lam, prev_lum.shape[-2:])
 
 
-def forward_gradient_lambda(samples: Tensor, guide: Guide, params, max_radiance: float) -> Tensor:
+def forward_gradient_lambda(samples: Tensor, guide: Guide, chain: GradientChain, max_radiance: float) -> Tensor:
     """The chain from format v1's ``gradient_samples`` (B, 3, H, W) = (L_new, L_old, valid): (B, 1, H, W) lambda on
     this frame's grid.
 
@@ -139,6 +159,6 @@ def forward_gradient_lambda(samples: Tensor, guide: Guide, params, max_radiance:
     chosen = _pick(s, s[:, 6])
     l_new, l_old, v = chosen[:, 0:1], chosen[:, 1:2], chosen[:, 6:7]
     grad = torch.cat([l_new - l_old, torch.maximum(l_new, l_old)], 1) * v
-    grad = filter_gradients(grad, chosen[:, 2:7], int(params.gradient_iterations), params.sigma_n)
-    lam = antilag_lambda(grad, params.gradient_tolerance, params.lambda_max_3x3)
+    grad = filter_gradients(grad, chosen[:, 2:7], chain.iterations, chain.sigma_n)
+    lam = antilag_lambda(grad, chain.tolerance, chain.dilate)
     return to_full_res(lam, samples.shape[-2:])

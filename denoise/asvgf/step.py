@@ -17,7 +17,7 @@ from ..svgf.atrous import atrous
 from ..svgf.filter_moments import estimate_variance
 from ..svgf.reproject import temporal_accumulate
 from .adaptive_atrous import adaptive_atrous, dense_adaptive_atrous, level_count
-from .gradients import forward_gradient_lambda, gradient_lambda
+from .gradients import GradientChain, forward_gradient_lambda, gradient_lambda
 from .params import ASVGFParams, ASVGFState
 
 CHANNELS = ("color", "albedo", "specular_albedo", "normal", "depth", "position", "motion", "object_id")
@@ -53,10 +53,11 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_fre
     state, ok = guard_history(state, frame, branch_free)
     lam_prev = lam_here = None  # lambda on the previous frame's grid (reshade) or on this one (gradient_samples)
     if state is not None and frame.gradient_samples is not None and params.forward_gradients:
-        lam_here = forward_gradient_lambda(frame.gradient_samples, demod.guide, params, params.max_radiance)
+        lam_here = forward_gradient_lambda(frame.gradient_samples, demod.guide, GradientChain.of_asvgf(params),
+                                           params.max_radiance)
     elif state is not None and frame.reshade is not None and state.luminance is not None:
-        lam_prev = gradient_lambda(frame.reshade, state.luminance.to(demod.compute_dtype), state.prev, params,
-                                   params.max_radiance)
+        lam_prev = gradient_lambda(frame.reshade, state.luminance.to(demod.compute_dtype), state.prev,
+                                   GradientChain.of_asvgf(params), params.max_radiance)
     illum, moments, h, antilag, conf = temporal_accumulate(frame, demod, state, params, lam_prev, history_ok=ok,
                                                            antilag_here=lam_here)
     illum, variance = estimate_variance(illum, moments, h, demod.guide, params, branch_free=branch_free)

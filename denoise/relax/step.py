@@ -5,14 +5,13 @@ scene has it). The firefly clamp reads the reprojected histories, so they are re
 from __future__ import annotations
 
 import dataclasses
-from types import SimpleNamespace
 
 import torch
 from torch import Tensor
 
 from rtdenoise.frame import Frame
 
-from ..asvgf.gradients import forward_gradient_lambda
+from ..asvgf.gradients import GradientChain, forward_gradient_lambda
 from ..common.precision import storer
 from ..common.checks import check_frame
 from ..common.firefly import clamp_fireflies, history_bound
@@ -87,8 +86,8 @@ def history_confidence(frame: Frame, s: Signals, state, params: RelaxParams) -> 
     without them (or ``history_confidence`` off, or a first frame)."""
     if state is None or frame.gradient_samples is None or not params.history_confidence:
         return None
-    chain = SimpleNamespace(gradient_iterations=params.gradient_iterations, sigma_n=params.gradient_sigma_n,
-                            gradient_tolerance=params.gradient_tolerance, lambda_max_3x3=params.lambda_max_3x3)
+    chain = GradientChain(int(params.gradient_iterations), params.gradient_sigma_n, params.gradient_tolerance,
+                          bool(params.lambda_max_3x3))
     lam = forward_gradient_lambda(frame.gradient_samples, s.guide, chain, params.max_radiance)
     return 1 - lam
 
