@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     from rtdenoise import interrupt
     from rtdenoise.errors import USER_ERRORS
 
-    interrupt.install()
+    interrupt.install(args.command)
     try:
         rc = int(modules[args.command].run(args) or 0)
         # a Ctrl-C that a native call consumed (interrupt.py) still ends as one
@@ -96,8 +96,9 @@ def _interrupted(e: BaseException | None) -> bool:
 
 
 def _report_interrupt(command: str) -> int:
-    print(f"rtdenoise {command}: interrupted (files under their final names are complete; "
-          f"docs/ARCHITECTURE.md \"Failure behaviour\")", file=sys.stderr)
+    from rtdenoise import interrupt
+
+    print(interrupt.message(command), file=sys.stderr)
     return 130
 
 

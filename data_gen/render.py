@@ -346,6 +346,28 @@ def claim_folders(jobs: list[SequenceJob], out: Path, overwrite: bool = False) -
             write_json_atomic(out / j.name / JOB_FILE, job_record(j))
 
 
+def _render_item(j: SequenceJob, t: int, jobs: list[SequenceJob], writers: dict, keys: dict, out: Path) -> None:
+    """Render frame ``t`` of ``j`` (its reference copied from a sequence with the same reference key when done)."""
+    donor = None
+    if j.settings.reference_spp > 0 and keys[j.name] is not None:
+        donor = next((writers[d.name].path / "reference" / frame_name(t) for d in jobs
+                      if d is not j and keys[d.name] == keys[j.name] and frame_done(writers[d.name], d.settings, t)), None)
+    previous = None
+    if j.settings.gradient_samples and t > 0 and frame_done(writers[j.name], j.settings, t - 1):
+        # t-1's buffers as written (float32, so equal to rendering them again)
+        previous = PreviousFrame.of_channels(read_exr(writers[j.name].path / "input" / frame_name(t - 1),
+                                                      ["color", "position", "object_id"]))
+    channels, reference = render_frame(j.source, t, j.settings, with_reference=donor is None, previous=previous)
+    w = writers[j.name]
+    if donor is not None:
+        _copy_atomic(donor, w.path / "reference" / frame_name(t))  # the reference is the costly part: render it once
+    elif reference is not None:
+        w.write_reference(t, reference)
+    w.write_input(t, channels)
+    if all(frame_done(w, j.settings, k) for k in range(j.settings.frames)):
+        w.write_meta(sequence_meta(j, out / j.name))  # usable while the other sequences render
+
+
 def render_jobs(jobs: list[SequenceJob], out: Path, shard: tuple[int, int] = (0, 1), progress: bool = True,
                 overwrite: bool = False) -> dict:
     """Render this shard's share of every (sequence, frame); write sequence.json where a sequence is complete.
@@ -370,27 +392,11 @@ def render_jobs(jobs: list[SequenceJob], out: Path, shard: tuple[int, int] = (0,
         log.info("resuming: %d of %d frames of this shard are complete on disk", skipped, len(mine))
     keys = {j.name: reference_key(j) for j in jobs}
     bar = tqdm(todo, unit="frame", disable=not progress, desc=f"render shard {i}/{n}", dynamic_ncols=True)
-    for j, t in bar:
-        interrupt.check()  # a Ctrl-C that Dr.Jit consumed inside the last frame's kernels stops here
-        bar.set_postfix_str(f"{j.name}:{t:04d}")
-        donor = None
-        if j.settings.reference_spp > 0 and keys[j.name] is not None:
-            donor = next((writers[d.name].path / "reference" / frame_name(t) for d in jobs
-                          if d is not j and keys[d.name] == keys[j.name] and frame_done(writers[d.name], d.settings, t)), None)
-        previous = None
-        if j.settings.gradient_samples and t > 0 and frame_done(writers[j.name], j.settings, t - 1):
-            # t-1's buffers as written (float32, so equal to rendering them again)
-            previous = PreviousFrame.of_channels(read_exr(writers[j.name].path / "input" / frame_name(t - 1),
-                                                          ["color", "position", "object_id"]))
-        channels, reference = render_frame(j.source, t, j.settings, with_reference=donor is None, previous=previous)
-        w = writers[j.name]
-        if donor is not None:
-            _copy_atomic(donor, w.path / "reference" / frame_name(t))  # the reference is the costly part: render it once
-        elif reference is not None:
-            w.write_reference(t, reference)
-        w.write_input(t, channels)
-        if all(frame_done(w, j.settings, k) for k in range(j.settings.frames)):
-            w.write_meta(sequence_meta(j, out / j.name))  # usable while the other sequences render
+    with interrupt.deferred():  # Ctrl-C never lands inside Mitsuba's kernels: it stops the loop between frames
+        for j, t in bar:
+            interrupt.check()
+            bar.set_postfix_str(f"{j.name}:{t:04d}")
+            _render_item(j, t, jobs, writers, keys, out)
     complete = 0
     for j in jobs:
         if all(frame_done(writers[j.name], j.settings, t) for t in range(j.settings.frames)):

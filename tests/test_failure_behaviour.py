@@ -299,6 +299,30 @@ def test_ctrl_c_during_render_is_one_line_and_exit_130(tmp_path):
                      "\"Failure behaviour\")"], err[-2000:]
 
 
+def test_ctrl_c_inside_a_deferred_block_is_recorded_and_raised_at_the_next_check(monkeypatch):
+    """Inside a deferred block (the render loop) SIGINT never raises inside a native call (where Dr.Jit may turn it
+    into a crash): it is recorded and the loop's next check raises; outside one it raises at once."""
+    from rtdenoise import interrupt
+
+    previous = signal.getsignal(signal.SIGINT)
+    monkeypatch.setattr(interrupt, "_requested", False)
+    try:
+        interrupt.install("render")
+        with interrupt.deferred():
+            os.kill(os.getpid(), signal.SIGINT)  # the handler runs here and must not raise
+            time.sleep(0.01)
+            assert interrupt.requested()
+            with pytest.raises(KeyboardInterrupt):
+                interrupt.check()
+        monkeypatch.setattr(interrupt, "_requested", False)
+        with pytest.raises(KeyboardInterrupt):  # outside a deferred block Ctrl-C raises at once
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.01)
+        assert interrupt.requested()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 # ------------------------------------------------------------------------------------------------ sequence.json
 def test_sequence_json_types_are_strict(room_copy):
     from rtdenoise.sequence import Sequence
@@ -325,23 +349,3 @@ def test_validate_flags_frames_beyond_the_listed_count(room_copy):
     assert not rep.ok and any("1 files beyond the 4 frames" in p and "0004.exr" in p for p in rep.problems)
 
 
-def test_a_ctrl_c_that_a_native_call_swallowed_still_stops_the_next_work_item():
-    """Dr.Jit may consume the KeyboardInterrupt of a SIGINT inside a kernel launch: the recorded signal
-    (rtdenoise/interrupt.py) still stops the render loop at its next frame, and the CLI exits 130."""
-    from rtdenoise import interrupt
-
-    previous = signal.getsignal(signal.SIGINT)
-    try:
-        interrupt.install()
-        interrupt.check()  # nothing recorded yet: no raise
-        try:
-            os.kill(os.getpid(), signal.SIGINT)
-            time.sleep(0.1)  # the handler runs at the next bytecode of the main thread
-        except KeyboardInterrupt:
-            pass  # what a library that swallows it does
-        assert interrupt.requested()
-        with pytest.raises(KeyboardInterrupt):
-            interrupt.check()
-    finally:
-        interrupt._requested = False
-        signal.signal(signal.SIGINT, previous)
