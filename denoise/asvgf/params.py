@@ -27,6 +27,12 @@ class ASVGFParams(SVGFParams):
         "them: from reshade (the previous frame's rays re-shaded: motion counts as change)",
         "Schied et al. 2018 sec. 4, Q2RTX asvgf_fwd_project (reshade: this project's earlier form)")
     lambda_max_3x3: bool = setting(True, "dilate lambda by its 3x3 low-res max (catches stratum edges)", "Q2RTX")
+    antilag_factors: bool = setting(True, "lambda also restarts the supersampled factors' history within 1 px of an "
+                                    "emitting sample (their confidence x (1 - lambda)), so a lamp "
+                                    "that comes on or changes brightness is seen at once; false: they blend at factor_alpha "
+                                    "through the change (val light switch: the lamp that came on at 0.70 of its light, "
+                                    "0.87 four frames later)",
+                                    "this project (docs/DENOISERS.md 'A lamp that changes brightness')")
     levels: int = setting(5, "maximum a-trous levels (the per-pixel count is 1..levels)", "paper 5", (0, 8))
     adaptive_levels: bool = setting(True, "per-pixel level count from the estimated noise (skipped work skipped)",
                                     "this project's design (not in the reference code)")

@@ -9,6 +9,7 @@ from torch import Tensor
 from rtdenoise.frame import Frame
 
 from ..common.color import luminance
+from ..common.taps import box_sum
 from ..common.precision import encode_moments, storer
 from ..common.checks import check_frame
 from ..common.modulation import demodulate, remodulate
@@ -71,7 +72,9 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_fre
         filtered, feedback = atrous(illum, variance, demod.guide, params, params.levels, params.feedback_level)
     out, factor_state = remodulate(
         [filtered], [demod.factor], demod.emission, demod.color, demod.guide.hit, params.albedo_eps, frame, params,
-        None if state is None else state.factors, conf, ok, demod.guide, None if state is None else state.prev)
+        None if state is None else state.factors,
+        lamp_restart(conf, antilag, demod.emission) if params.antilag_factors else conf,
+        ok, demod.guide, None if state is None else state.prev)
     store = storer(demod.dtype)
     new_state = ASVGFState(store(feedback), store(encode_moments(moments)), store(h),
                            PrevGeometry.of(demod.guide, frame.jitter, frame.camera, store),
@@ -81,3 +84,13 @@ def step(frame: Frame, state: ASVGFState | None, params: ASVGFParams, branch_fre
                            antilag=None if antilag is None else antilag.detach(),
                            level_count=None if counts is None else counts, stats=stats)
     return store(out), new_state
+
+
+def lamp_restart(conf: Tensor, antilag: Tensor | None, emission: Tensor | None) -> Tensor:
+    """The factors' history confidence ``conf`` (B, 1, H, W) x (1 - lambda) within 1 px of this frame's emitting
+    samples (``antilag_factors``): a lamp that came on or changed brightness restarts its emission history. Only
+    there: elsewhere lambda (which a firefly raises too) would restart the albedo for nothing."""
+    if antilag is None or emission is None:
+        return conf
+    near = (box_sum((emission.amax(1, keepdim=True) > 0).to(conf.dtype), 1) > 0).to(conf.dtype)
+    return conf * (1 - antilag.to(conf.dtype) * near)
