@@ -29,7 +29,8 @@ from rtdenoise.frame import Frame
 from .common.checks import check_frame
 from .common.inputs import samples_per_pixel
 from .common.modulation import demodulate, remodulate
-from .common.params import FIREFLY_RATIO_SPATIAL, ParamsBase, firefly_ratio_knob, knob, setting
+from .common.params import (FIREFLY_RATIO_SPATIAL, ParamsBase, firefly_keep_window_setting, firefly_ratio_knob,
+                            knob, setting)
 
 NAME = "bilateral"
 CHANNELS = ("color", "albedo", "specular_albedo", "normal", "depth")
@@ -48,6 +49,7 @@ class Params(ParamsBase):
                                  "keeps spp / (spp + noise_to_bias) of the input (1 % at 1 spp)",
                                  "this project: fitted on configs/data/spp_sweep.yaml")
     firefly_ratio: Tensor = firefly_ratio_knob(FIREFLY_RATIO_SPATIAL)
+    firefly_keep_window: float = firefly_keep_window_setting()
     kernel_size: int = setting(9, "taps per axis (odd)", "this project", (3, 31))
     specular_in_albedo: bool = setting(True, "demodulate by albedo + specular_albedo (metals: albedo 0)",
                                        "this project")
@@ -69,7 +71,8 @@ def step(frame: Frame, state: State | None, params: Params) -> tuple[Tensor, Sta
     """Denoise ``frame`` (needs color, depth, normal; albedo/emission when present) -> ((B, 3, H_out, W_out), State)."""
     check_frame(frame, "bilateral.step", "depth", "normal")
     demod = demodulate(frame, params.max_radiance, params.albedo_eps, specular_in_albedo=params.specular_in_albedo,
-                       firefly_ratio=params.firefly_ratio * samples_per_pixel(frame))
+                       firefly_ratio=params.firefly_ratio * samples_per_pixel(frame),
+                       firefly_keep_window=params.firefly_keep_window)
     g = demod.guide
     # log depth: |log z_p - log z_q| ~ the relative depth difference, scale-free along the view axis
     logz = torch.log(g.depth.clamp_min(1e-6)) * g.hit

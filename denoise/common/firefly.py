@@ -30,7 +30,7 @@ import torch
 from torch import Tensor
 
 from .color import luminance
-from .taps import Padded
+from .taps import Padded, box_sum
 
 
 RADIUS = 2  # the 5x5 neighbourhood
@@ -42,6 +42,13 @@ RANK = 3  # its third brightest: two more fireflies nearby do not keep a third (
 # and let the bilateral spread 20 injected 1e6 fireflies over 18 % of a 64x64 frame.
 SPARSE_LIT = 0.5
 SPARSE_MEAN = 32.0
+# The clipped excess (``keep_window``, every classical method): a sample up to FIREFLY_KEEP_WINDOW (common/params.py) x
+# its bound keeps it,
+# spread over the 7x7 box. Measured (SVGF, val mirror_glass 1x / 2x; docs/DENOISERS.md "Firefly clamp"): dropped
+# 25.62 / 24.67 dB, energy 0.929 / 0.915; kept up to 8x 26.05 / 24.86, 0.945 / 0.936; 16x 26.48 / 24.97, 0.989 /
+# 0.973; 32x 26.46 / 24.94. Every excess kept up to 8x the bound (a cap, not a window) let the 1e6 fireflies of
+# test_fireflies_stay_local change 10-24 % of the pixels; with the window they are dropped and the test holds.
+KEEP_SPREAD = 3
 
 
 def neighbour_bound(lum: Tensor) -> tuple[Tensor, Tensor]:
@@ -91,12 +98,18 @@ def history_bound(moments: Tensor, confidence: Tensor, sigma_scale: Tensor | flo
     return torch.where(confidence > 0, mean + sigma_scale * std, torch.zeros_like(mean))
 
 
-def clamp_fireflies(signal: Tensor, hit: Tensor, ratio: Tensor | float, floor: Tensor | None = None) -> Tensor:
+def clamp_fireflies(signal: Tensor, hit: Tensor, ratio: Tensor | float, floor: Tensor | None = None,
+                    keep_window: float = 0.0, spread: int = KEEP_SPREAD) -> Tensor:
     """``signal`` (B, 3, H, W), radiance >= 0, with each surface pixel's luminance limited to ``ratio`` x the
     third brightest of its 24 surface neighbours, or ``ratio`` x ``SPARSE_MEAN`` x the frame's robust mean where
     the neighbours are mostly black (module docstring), or to ``floor`` (B, 1, H, W) where that is higher (a
     temporal filter's :func:`history_bound`: a sample its own history makes plausible is kept, so a small light's
     sparse bright samples still converge). Background (``hit`` 0) is left as it is.
+
+    ``keep_window`` > 0: a sample clipped by at most ``keep_window`` x its bound keeps its excess, spread evenly
+    over the surface pixels of its (2 ``spread`` + 1)^2 box (:func:`spread_excess`), so the frame's energy is kept
+    where a rare bright sample is light (a refracted caustic); the excess of a sample above that (a firefly) is
+    dropped as before.
 
     >>> x = torch.ones(1, 3, 7, 7); x[..., 3, 3] = 1e6
     >>> float(clamp_fireflies(x, torch.ones(1, 1, 7, 7), 4.0)[0, 0, 3, 3])
@@ -111,4 +124,14 @@ def clamp_fireflies(signal: Tensor, hit: Tensor, ratio: Tensor | float, floor: T
     if floor is not None:
         bound = torch.maximum(bound, floor.to(bound.dtype))
     scale = torch.where((lum > bound) & (hit > 0), bound / lum.clamp_min(1e-30), torch.ones_like(lum))
-    return signal * scale
+    if keep_window <= 0:
+        return signal * scale
+    kept = ((lum > bound) & (lum <= keep_window * bound)).to(signal.dtype)
+    return signal * scale + spread_excess(signal * (1 - scale) * kept, hit, spread)
+
+
+def spread_excess(excess: Tensor, hit: Tensor, radius: int) -> Tensor:
+    """Each surface pixel's ``excess`` (B, C, H, W) shared evenly among the surface pixels of its (2r+1)^2 box: the
+    sum over the frame's surfaces is unchanged (zeros outside the image and on the background)."""
+    n = box_sum(hit, radius).clamp_min(1.0)
+    return box_sum(excess * hit / n, radius) * hit

@@ -101,14 +101,16 @@ def divide_by_factor(radiance: Tensor, factor: Tensor, eps: float) -> Tensor:
 
 
 def demodulate(frame: Frame, max_radiance: float, albedo_eps: float, need_position: bool = False,
-               specular_in_albedo: bool = False, firefly_ratio: Tensor | float | None = None) -> Demodulated:
+               specular_in_albedo: bool = False, firefly_ratio: Tensor | float | None = None,
+               firefly_keep_window: float = 0.0) -> Demodulated:
     """The one entry in: illumination = (color - emission) / max(albedo, albedo_eps) (SVGF sec. 4).
 
     With ``specular_in_albedo`` (and ``specular_albedo`` loaded) the factor is albedo + specular_albedo, the
     surface's total directional albedo: a metal has diffuse albedo 0, and the 1e-3 floor would amplify its
     radiance 1000x (moments ~1e6: they overflow a 16-bit history and swamp the luminance weights).
     Emission is only read when the frame carries it (the runner loads it only when ``contents.emission``).
-    ``firefly_ratio``: the illumination's firefly clamp (:func:`.firefly.clamp_fireflies`; None: none).
+    ``firefly_ratio``: the illumination's firefly clamp (:func:`.firefly.clamp_fireflies`; None: none), keeping
+    the excess of samples clipped by at most ``firefly_keep_window`` x their bound (0: none kept).
     """
     frame.require("color")
     dtype = frame.color.dtype
@@ -128,7 +130,7 @@ def demodulate(frame: Frame, max_radiance: float, albedo_eps: float, need_positi
     signal = color if emission is None else (color - emission).clamp_min(0)
     illumination = divide_by_factor(signal, factor, albedo_eps)
     if firefly_ratio is not None:
-        illumination = clamp_fireflies(illumination, guide.hit, firefly_ratio)
+        illumination = clamp_fireflies(illumination, guide.hit, firefly_ratio, keep_window=firefly_keep_window)
     return Demodulated(color, emission, factor, illumination, guide, dtype, compute_dtype)
 
 

@@ -72,6 +72,7 @@ def emission_hold_clamp_setting():
 FIREFLY_RATIO_TEMPORAL = 2.5
 FIREFLY_RATIO_SPATIAL = 1.5
 FIREFLY_SIGMA = 5.0
+FIREFLY_KEEP_WINDOW = 16.0
 
 
 def firefly_ratio_knob(default: float = FIREFLY_RATIO_TEMPORAL):
@@ -80,6 +81,14 @@ def firefly_ratio_knob(default: float = FIREFLY_RATIO_TEMPORAL):
                 "samples per pixel x the third brightest of its 24 neighbours (5x5), before any history or blur "
                 "(1e6: off)",
                 "this project (docs/DENOISERS.md 'Firefly clamp')")
+
+
+def firefly_keep_window_setting():
+    """Every classical method's firefly clamp keeps the excess of a sample clipped by at most this factor."""
+    return setting(FIREFLY_KEEP_WINDOW, "a sample the firefly clamp cuts by at most this x its bound keeps the "
+                   "excess, spread over the surface pixels of its 7x7 box (the frame keeps a caustic's light); above "
+                   "it the excess is dropped (a firefly); 0: every excess dropped",
+                   "this project (docs/DENOISERS.md 'Firefly clamp')", (0.0, 1e6))
 
 
 def firefly_sigma_knob():

@@ -9,7 +9,7 @@ from torch import Tensor
 from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_minmax_box_setting,
                              emission_sample_hold_setting,
                              emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
-                             firefly_sigma_knob, knob, setting)
+                             firefly_keep_window_setting, firefly_sigma_knob, knob, setting)
 from ..common.reproject import PrevGeometry
 from ..common.state import carried, nested, validity
 
@@ -54,6 +54,7 @@ class RelaxParams(ParamsBase):
     normal_tolerance: Tensor = knob(16.0, 0.5, 100.0, "reprojection normal test (SVGF form)", "Falcor 16")
     firefly_ratio: Tensor = firefly_ratio_knob()
     firefly_sigma: Tensor = firefly_sigma_knob()
+    firefly_keep_window: float = firefly_keep_window_setting()
     max_accumulated_frames_diffuse: int = setting(30, "slow history cap", "NRD 30", (1, 255))
     max_accumulated_frames_specular: int = setting(30, "slow history cap", "NRD 30", (1, 255))
     fast_history_frames: int = setting(6, "fast history cap (the clamp box source)", "NRD 6", (1, 255))

@@ -105,8 +105,9 @@ def clamp_signal_fireflies(s: Signals, histories, params: RelaxParams, history_o
 
     dh, dc, sh, sc = histories if histories is not None else (None, None, None, None)
     hit, ratio = s.guide.hit, params.firefly_ratio * spp
-    diffuse = clamp_fireflies(s.diffuse, hit, ratio, floor(dh, dc))
-    specular = None if s.specular is None else clamp_fireflies(s.specular, hit, ratio, floor(sh, sc))
+    window = params.firefly_keep_window
+    diffuse = clamp_fireflies(s.diffuse, hit, ratio, floor(dh, dc), window)
+    specular = None if s.specular is None else clamp_fireflies(s.specular, hit, ratio, floor(sh, sc), window)
     return dataclasses.replace(s, diffuse=diffuse, specular=specular)
 
 

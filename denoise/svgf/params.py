@@ -9,7 +9,7 @@ from torch import Tensor
 from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_minmax_box_setting,
                              emission_sample_hold_setting,
                              emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
-                             firefly_sigma_knob, knob, setting)
+                             firefly_keep_window_setting, firefly_sigma_knob, knob, setting)
 from ..common.reproject import PrevGeometry
 from ..common.state import carried, nested, validity
 
@@ -39,6 +39,7 @@ class SVGFParams(ParamsBase):
                                     "this project: Falcor TAA colour box 1.0")
     firefly_ratio: Tensor = firefly_ratio_knob()
     firefly_sigma: Tensor = firefly_sigma_knob()
+    firefly_keep_window: float = firefly_keep_window_setting()
     symmetric_luminance_weight: bool = setting(True, "luminance weight uses the mean variance of centre and tap "
                                                "(energy-preserving) instead of the centre's",
                                                "this project (paper/Falcor: centre only, set false)")

@@ -64,7 +64,7 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     one = torch.ones_like(hit)  # (B, 1, H, W) with the strides of a fresh tensor: a compiled step sees one layout
     ratio = params.firefly_ratio * samples_per_pixel(frame)  # a converged render's detail is not a firefly
     if state is None:  # first frame: no temporal work at all (the firefly clamp on the neighbourhood alone)
-        sample = clamp_fireflies(demod.illumination, hit, ratio)
+        sample = clamp_fireflies(demod.illumination, hit, ratio, keep_window=params.firefly_keep_window)
         return sample, sample_moments(sample), one, None, torch.zeros_like(one)
     hist, conf = reproject_history(frame, demod, state, params, antilag_prev)
     # the packed history of reproject_history: illumination 3, moments 2, history length 1[, lambda 1]
@@ -74,7 +74,7 @@ def temporal_accumulate(frame: Frame, demod: Demodulated, state, params, antilag
     floor = history_bound(prev_moments, conf, params.firefly_sigma)
     if history_ok is not None:
         floor = torch.where(history_ok, floor, torch.zeros_like(floor))  # then the first frame's clamp exactly
-    sample = clamp_fireflies(demod.illumination, hit, ratio, floor)
+    sample = clamp_fireflies(demod.illumination, hit, ratio, floor, params.firefly_keep_window)
     cur_m = sample_moments(sample)
     h_prev = prev_h.clamp_min(0)
     antilag = None
