@@ -72,6 +72,10 @@ class AffinityConfig(Strict):
     factors_at_output: bool = Field(True, description="upscaling: accumulate those factors at output size (TAAU)")
     factor_alpha: float = Field(0.1, ge=0.01, le=1.0, description="minimum blend weight of the factors' history")
     factor_box_sigma: float = Field(1.0, ge=0.0, le=15.0, description="the factors' history clamp box, in std")
+    factor_history_bicubic: bool = Field(True, description="the factors' history is read bicubically at its "
+                                         "reprojected position (the filters' setting, denoise/common/params.py; false: "
+                                         "bilinearly, the form the committed model was trained with: 0.33 dB lower "
+                                         "on val 1x)")
     emission_minmax_box: bool = Field(True, description="the emission's history is clamped to the 3x3 min/max of "
                                       "this frame's emission (false: the albedo's mean +- sigma box)")
     emission_surface_motion: float = Field(2.0, ge=0.0, le=1e9, description="pixels moving this far (input px) or "

@@ -180,22 +180,23 @@ def surface_read(guide: Guide, prev: PrevGeometry, motion: Tensor, params):
 
 
 def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
-                        hit: Tensor, alpha, box_sigma, emission: EmissionHistory | None = None
-                        ) -> tuple[Tensor, Tensor]:
+                        hit: Tensor, alpha, box_sigma, emission: EmissionHistory | None = None,
+                        history_mode: str = "bilinear") -> tuple[Tensor, Tensor]:
     """Accumulate ``factors`` (B, C, H, W) over frames (module docstring).
 
     ``previous``: the last call's state (B, C + 1, H, W), or None (first frame, or the scene's channels changed);
     ``motion`` (B, 2, H, W) input pixels, previous minus current position (None: a static view); ``valid``
     (B, 1, H, W) in [0, 1] the filter's reprojection confidence this frame; ``hit`` (B, 1, H, W) 1 on surfaces
     (the box statistics use surface pixels only: background factors are placeholders). ``emission``: the last 3
-    channels are emission, treated as :class:`EmissionHistory` says (None: like the others).
+    channels are emission, treated as :class:`EmissionHistory` says (None: like the others). ``history_mode``: how
+    the history is read at its reprojected position (:func:`read_history`).
 
     Returns (factors to remodulate with (B, C, H, W), new state (B, C + 1, H, W): factors and count).
     """
     if previous is None or previous.shape[1] != factors.shape[1] + 1:
         return factors, fresh_state(factors)
     m = torch.zeros_like(factors[:, :2]) if motion is None else finite_motion(motion.to(factors.dtype))
-    warped, on = warp_previous_output(previous.to(factors.dtype), m, 1.0, mode="bilinear")
+    warped, on = read_history(previous.to(factors.dtype), m, 1.0, history_mode)
     keep = valid * on * hit  # off screen, rejected by the filter's reprojection, or background: start afresh
     n = keep * (warped[:, -1:].clamp(0, MAX_COUNT - 1) + 1) + (1 - keep)
     # the box in YCoCg (TAA's space): a grey checker's chroma box is tight, so a red object's albedo that slid
@@ -223,6 +224,21 @@ def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor
     return out, torch.cat([out, n], 1)
 
 
+def history_mode(params) -> str:
+    """The factors' history read of a method's ``params`` (``factor_history_bicubic``; without the field: bilinear,
+    the form the committed networks were trained with)."""
+    return "bicubic" if getattr(params, "factor_history_bicubic", False) else "bilinear"
+
+
+def read_history(previous: Tensor, motion: Tensor, scale, mode: str) -> tuple[Tensor, Tensor]:
+    """The factors' state (B, C, H, W) read at pixel centre + ``motion`` x ``scale`` (:func:`warp_previous_output`):
+    ``mode`` "bilinear", or "bicubic" (Keys, a = -0.75, as UE4's TAA reads its history with Catmull-Rom: a bilinear
+    read at a fractional offset blurs the history every frame, so a small emitter's light spreads into neighbours
+    whose box clamp cuts it, and textures and the background seen soften), clamped at 0 (its negative lobes)."""
+    warped, on = warp_previous_output(previous, motion, scale, mode=mode)
+    return (warped.clamp_min(0) if mode == "bicubic" else warped), on
+
+
 def box_min_max(x: Tensor, hit: Tensor) -> tuple[Tensor, Tensor]:
     """Per channel, the min and max of ``x`` (B, C, H, W) over the 3x3 box's surface pixels (``hit``; the pixel
     itself always counts)."""
@@ -237,7 +253,7 @@ def box_min_max(x: Tensor, hit: Tensor) -> tuple[Tensor, Tensor]:
 
 def hold_emission(emission: Tensor, hit: Tensor, previous: Tensor, motion: Tensor, keep: Tensor, start: Tensor,
                   sample: Tensor, inside: Tensor, index: Tensor, out_size: tuple[int, int], scale: Tensor,
-                  clamp: bool = True) -> Tensor:
+                  clamp: bool = True, history_mode: str = "bilinear") -> Tensor:
     """The emission at output size (B, 3, Ho, Wo) held per output pixel (docs/DENOISERS.md "Emission of
     sub-pixel emitters at 2x"): the sample that falls inside the pixel replaces its history, which elsewhere is
     kept, read with the motion of the brightest emitter in the nearest sample's 3x3 (:func:`emitter_motion`) and
@@ -253,8 +269,8 @@ def hold_emission(emission: Tensor, hit: Tensor, previous: Tensor, motion: Tenso
     the wall's 0, and the next hit brings back a tenth. A held sample is the pixel's own area average in
     expectation (the reference's), and sharp: no 3x3 kernel spreads a 400x bright lamp over its neighbours.
     """
-    warped, _ = warp_previous_output(previous, _gather(emitter_motion(emission, hit, motion), index, out_size), scale,
-                                     mode="bilinear")
+    warped, _ = read_history(previous, _gather(emitter_motion(emission, hit, motion), index, out_size), scale,
+                             history_mode)
     if clamp:  # the box of every sample that ``start`` mixes (the background's colour too): a static view is a fixed point
         lo, hi = (_gather(t, index, out_size) for t in box_min_max(emission, torch.ones_like(hit)))
         warped = torch.minimum(torch.maximum(warped, lo), hi)
@@ -343,7 +359,8 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
                         hit: Tensor, eps: float, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
                         jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma,
                         history_ok: Tensor | None = None, illumination_jitter: Tensor | None = None,
-                        emission_hold: bool = False, emission_hold_clamp: bool = True) -> tuple[Tensor, Tensor]:
+                        emission_hold: bool = False, emission_hold_clamp: bool = True,
+                        history_mode: str = "bilinear") -> tuple[Tensor, Tensor]:
     """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
     docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
 
@@ -358,6 +375,7 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     ``emission_hold``: on surfaces near a small emitter (at most ``HOLD_MAX_EMITTING`` emitting samples in the
     nearest sample's 3x3) the emission is held per output pixel (:func:`hold_emission`) instead of blended as
     the factors are; ``emission_hold_clamp`` false: without this frame's 3x3 min/max clamp (:func:`hold_emission`).
+    ``history_mode``: how the history is read (:func:`read_history`).
     """
     zero = torch.zeros_like(color)
     cur = torch.cat([torch.where(hit > 0, f.clamp_min(eps), zero) for f in factors]
@@ -377,7 +395,7 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     else:
         m = torch.zeros_like(cur[:, :2]) if motion is None else finite_motion(motion.to(cur.dtype))
         scale = size_ratio((wo, ho), (w, h), cur)
-        warped, on = warp_previous_output(previous.to(cur.dtype), _gather(m, index, out_size), scale, mode="bilinear")
+        warped, on = read_history(previous.to(cur.dtype), _gather(m, index, out_size), scale, history_mode)
         # surfaces follow the filter's reprojection; the background (camera motion only) always may
         keep = on * torch.where(_gather(hit, index, out_size) > 0, _gather(valid.to(cur.dtype), index, out_size),
                                 torch.ones_like(weight))
@@ -389,7 +407,7 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
         acc = prev + a * (now - prev)
         if emission_hold:
             held = hold_emission(cur[:, e], hit, previous[:, e].to(cur.dtype), m, keep, start[:, e], sample, inside,
-                                 index, out_size, scale, emission_hold_clamp)
+                                 index, out_size, scale, emission_hold_clamp, history_mode)
             acc = torch.cat([acc[:, :c - 3], torch.where(small, held, acc[:, e])], 1)
         if history_ok is not None:
             acc, n = select_history(history_ok, acc, start), select_history(history_ok, n, weight)
@@ -433,7 +451,8 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
                                    frame.jitter, size, params.factor_alpha, params.factor_box_sigma, history_ok,
                                    illumination_jitter=jitter,
                                    emission_hold=bool(getattr(params, "emission_sample_hold", False)),
-                                   emission_hold_clamp=bool(getattr(params, "emission_hold_clamp", True)))
+                                   emission_hold_clamp=bool(getattr(params, "emission_hold_clamp", True)),
+                                   history_mode=history_mode(params))
     state = None
     if supersample:
         current = torch.cat(list(factors) + ([] if emission is None else [emission]), 1)
@@ -448,7 +467,7 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
                 read = surface_read(guide, prev, m, params)
             em = EmissionHistory(params.emission_minmax_box, params.emission_surface_motion, read)
         accumulated, state = supersample_factors(current, previous, frame.motion, confidence, hit, params.factor_alpha,
-                                                 params.factor_box_sigma, em)
+                                                 params.factor_box_sigma, em, history_mode(params))
         split = accumulated.split(3, 1)
         factors, emission = split[:len(factors)], (None if emission is None else split[len(factors)])
     out = filtered[0] * factors[0].clamp_min(eps)

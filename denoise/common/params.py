@@ -40,6 +40,13 @@ def factors_at_output_setting():
                    "of the colour", "this project (denoise/common/modulation.py)")
 
 
+def factor_history_bicubic_setting():
+    return setting(True, "the supersampled factors' history (albedo, emission, the background seen) is read bicubically "
+                   "at its reprojected position (false: bilinearly, which blurs it every frame and cuts a small "
+                   "emitter's light at its box)", "this project, as UE4 TAA reads its history (Catmull-Rom); "
+                   "docs/DENOISERS.md 'Supersampled remodulation factors'")
+
+
 def emission_minmax_box_setting():
     return setting(True, "the supersampled emission's history is clamped to the 3x3 min/max of this frame's "
                    "emission (false: the albedo's mean +- factor_box_sigma box, which clamps a small bright emitter "

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from torch import Tensor
 
 from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_minmax_box_setting,
+                             factor_history_bicubic_setting,
                              emission_sample_hold_setting,
                              emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
                              firefly_keep_window_setting, firefly_sigma_knob, knob, setting)
@@ -103,6 +104,7 @@ class RelaxParams(ParamsBase):
                                         "this project (NRD: this frame's, set false)")
     factors_at_output: bool = factors_at_output_setting()
     emission_minmax_box: bool = emission_minmax_box_setting()
+    factor_history_bicubic: bool = factor_history_bicubic_setting()
     emission_surface_motion: float = emission_surface_motion_setting()
     emission_sample_hold: bool = emission_sample_hold_setting()
     emission_hold_clamp: bool = emission_hold_clamp_setting()
