@@ -50,6 +50,16 @@ def render_sequence(tmp_path_factory):
     return make
 
 
+@pytest.fixture(scope="session")
+def light_switch(render_sequence):
+    """A real 48x48 light-switch render with gradient samples: static camera; at frame 2 the ceiling light goes off
+    and a side lamp on (6 frames, 32-spp references)."""
+    from rtdenoise.sequence import Sequence
+
+    return Sequence(render_sequence("light_switch", frames=6, output_size=(48, 48), reference_spp=32, spp=1,
+                                    gradient_samples=True, params={"switch_at": 2, "shake": 0.0}))
+
+
 @pytest.fixture(scope="module")
 def one_thread():
     """Tiny tensors on a shared 2-core machine: torch's intra-op threads spin-wait each other (measured 30x slower

@@ -11,15 +11,13 @@ import pytest
 import torch
 
 from rtdenoise.denoise import method as method_module
-from rtdenoise.sequence import Sequence
 
 pytestmark = pytest.mark.usefixtures("one_thread")
 
 
 @pytest.fixture(scope="module")
-def switch(render_sequence):
-    return Sequence(render_sequence("light_switch", frames=5, output_size=(48, 48), reference_spp=32, spp=1,
-                                    gradient_samples=True, params={"switch_at": 2, "shake": 0.0}))
+def switch(light_switch):
+    return light_switch
 
 
 def emitter_energy(seq, **settings):

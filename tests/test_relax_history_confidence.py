@@ -15,15 +15,13 @@ import torch
 
 from rtdenoise.denoise import method as method_module
 from rtdenoise.metrics import psnr
-from rtdenoise.sequence import Sequence
 
 pytestmark = pytest.mark.usefixtures("one_thread")
 
 
 @pytest.fixture(scope="module")
-def switch(render_sequence):
-    return Sequence(render_sequence("light_switch", frames=6, output_size=(48, 48), reference_spp=32, spp=1,
-                                    gradient_samples=True, params={"switch_at": 2, "shake": 0.0}))
+def switch(light_switch):
+    return light_switch
 
 
 def outputs(seq, **settings):
