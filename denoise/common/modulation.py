@@ -16,7 +16,8 @@ output keeps that aliasing whatever the filter does (on the val diffuse box 60 %
 already follows each surface over frames; here it also accumulates the factors themselves, so they converge to the
 pixel's footprint average, as the history of the illumination converges to its mean:
 
-    prev     = bilinear read of the previous accumulated factors at  pixel centre + motion  (off screen: none)
+    prev     = read of the previous accumulated factors at  pixel centre + motion  (off screen: none;
+               bicubic with factor_history_bicubic, else bilinear: :func:`read_history`)
     prev     = clamp(prev, mean +- box_sigma * std of the current 3x3 factors)   (YCoCg; the current pixel inside)
     n        = valid * (n_prev + 1) + (1 - valid)   frames accumulated; valid: the filter's reprojection confidence
     alpha    = max(factor_alpha, 1 / n)
