@@ -74,8 +74,8 @@ class AffinityConfig(Strict):
     factor_box_sigma: float = Field(1.0, ge=0.0, le=15.0, description="the factors' history clamp box, in std")
     factor_history_bicubic: bool = Field(True, description="the factors' history is read bicubically at its "
                                          "reprojected position (the filters' setting, denoise/common/params.py; false: "
-                                         "bilinearly, the form the committed model was trained with: 0.33 dB lower "
-                                         "on val 1x)")
+                                         "bilinearly, the form the committed model was trained with: held-out test "
+                                         "1x 0.23 dB lower, val 1x 0.33)")
     emission_minmax_box: bool = Field(True, description="the emission's history is clamped to the 3x3 min/max of "
                                       "this frame's emission (false: the albedo's mean +- sigma box)")
     emission_surface_motion: float = Field(2.0, ge=0.0, le=1e9, description="pixels moving this far (input px) or "

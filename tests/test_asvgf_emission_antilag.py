@@ -15,11 +15,6 @@ from rtdenoise.denoise import method as method_module
 pytestmark = pytest.mark.usefixtures("one_thread")
 
 
-@pytest.fixture(scope="module")
-def switch(light_switch):
-    return light_switch
-
-
 def emitter_energy(seq, **settings):
     """Per frame: output / reference summed over the pixels that emit in the reference's frame (3x3-dilated)."""
     impl = method_module("asvgf")
@@ -35,12 +30,12 @@ def emitter_energy(seq, **settings):
     return ratios, outs
 
 
-def test_a_lamp_that_comes_on_is_seen_at_once(switch):
-    with_l, out_l = emitter_energy(switch)
-    without, out_n = emitter_energy(switch, antilag_factors=False)
+def test_a_lamp_that_comes_on_is_seen_at_once(light_switch):
+    with_l, out_l = emitter_energy(light_switch)
+    without, out_n = emitter_energy(light_switch, antilag_factors=False)
     for i in (0, 1):
         assert torch.allclose(out_l[i], out_n[i], atol=1e-4, rtol=1e-3), f"frame {i} changed before the switch"
     # the switch frame itself sees the lamp at its new radiance; later frames re-gather its coverage (1 / n)
     assert abs(with_l[2] - 1) < 0.1, [f"{r:.3f}" for r in with_l]
-    assert all(abs(with_l[i] - 1) < abs(without[i] - 1) - 0.1 for i in range(2, len(switch))), (
+    assert all(abs(with_l[i] - 1) < abs(without[i] - 1) - 0.1 for i in range(2, len(light_switch))), (
         [f"{r:.3f}" for r in with_l], [f"{r:.3f}" for r in without])

@@ -19,11 +19,6 @@ from rtdenoise.metrics import psnr
 pytestmark = pytest.mark.usefixtures("one_thread")
 
 
-@pytest.fixture(scope="module")
-def switch(light_switch):
-    return light_switch
-
-
 def outputs(seq, **settings):
     impl = method_module("relax")
     params, state, outs = impl.Params(**settings), None, []
@@ -34,18 +29,18 @@ def outputs(seq, **settings):
     return outs
 
 
-def test_the_history_confidence_drops_the_stale_history_at_a_light_switch(switch):
-    with_conf, without = outputs(switch), outputs(switch, history_confidence=False)
+def test_the_history_confidence_drops_the_stale_history_at_a_light_switch(light_switch):
+    with_conf, without = outputs(light_switch), outputs(light_switch, history_confidence=False)
     for i in (0, 1):  # nothing changed yet: lambda 0, the same output
         assert torch.equal(with_conf[i], without[i]), f"frame {i} changed before the switch"
-    gain = [float(psnr(with_conf[i], switch.reference(i).color) - psnr(without[i], switch.reference(i).color))
-            for i in range(2, len(switch))]
+    ref = [light_switch.reference(i).color for i in range(len(light_switch))]
+    gain = [float(psnr(with_conf[i], ref[i]) - psnr(without[i], ref[i])) for i in range(2, len(light_switch))]
     assert min(gain) > 0.5, [f"{g:+.2f}" for g in gain]
 
 
-def test_zero_gradient_samples_mean_full_confidence(switch):
+def test_zero_gradient_samples_mean_full_confidence(light_switch):
     """An engine without gradient samples feeds zeros to the exported graph: that is the step without them."""
-    frames = [switch.frame(i) for i in range(len(switch))]
+    frames = [light_switch.frame(i) for i in range(len(light_switch))]
     impl = method_module("relax")
     params = impl.Params()
     zero_state = none_state = None

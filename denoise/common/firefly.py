@@ -42,11 +42,8 @@ RANK = 3  # its third brightest: two more fireflies nearby do not keep a third (
 # and let the bilateral spread 20 injected 1e6 fireflies over 18 % of a 64x64 frame.
 SPARSE_LIT = 0.5
 SPARSE_MEAN = 32.0
-# The clipped excess (``keep_window``, every classical method): a sample up to FIREFLY_KEEP_WINDOW (common/params.py)
-# x its bound keeps it, spread over the 7x7 box. Measured (SVGF, val mirror_glass 1x / 2x; docs/DENOISERS.md "Firefly clamp"): dropped
-# 25.62 / 24.67 dB, energy 0.929 / 0.915; kept up to 8x 26.05 / 24.86, 0.945 / 0.936; 16x 26.48 / 24.97, 0.989 /
-# 0.973; 32x 26.46 / 24.94. Every excess kept up to 8x the bound (a cap, not a window) let the 1e6 fireflies of
-# test_fireflies_stay_local change 10-24 % of the pixels; with the window they are dropped and the test holds.
+# The kept excess (``keep_window``, every classical method) is spread over the (2 KEEP_SPREAD + 1)^2 = 7x7 box; the
+# window's default and its measurement: common/params.py FIREFLY_KEEP_WINDOW, docs/DENOISERS.md "Firefly clamp".
 KEEP_SPREAD = 3
 
 
