@@ -12,7 +12,8 @@ from rtdenoise.denoise.common.reproject import ReprojectConfig
 # G-buffer inputs the network can take (each optional: a diffuse-only model drops the specular ones).
 # AffinityConfig fields that change no weight's shape or meaning: a bench or a user may set them on a trained model
 # (``rtdenoise bench`` methods.overrides, :func:`rtdenoise.app.methods.run_method`)
-RUNTIME_SETTINGS = ("emission_surface_motion", "emission_sample_hold", "emission_hold_clamp", "max_radiance")
+RUNTIME_SETTINGS = ("emission_surface_motion", "emission_sample_hold", "emission_hold_clamp", "emission_restart",
+                    "max_radiance")
 MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "emission", "jitter")
 
 # Width of each size: (low-res feature width, full-res U-Net widths level 1/2/3). Chosen so that MAC per output
@@ -87,6 +88,10 @@ class AffinityConfig(Strict):
     emission_hold_clamp: bool = Field(True, description="with emission_sample_hold: a held pixel without a sample "
                                       "inside it this frame is clamped to the 3x3 min/max (the filters' setting, "
                                       "denoise/common/params.py)")
+    emission_restart: bool = Field(True, description="upscaling: where the emission's 3x3 sum changed against its "
+                                   "history, the history is replaced by this frame's by that much (the filters' "
+                                   "setting, denoise/common/params.py; false: the form the committed model was "
+                                   "trained with)")
     albedo_eps: float = Field(1e-3, gt=0.0, description="demodulation floor max(albedo, eps)")
     max_radiance: float = Field(65504.0, gt=1.0, description="input radiance ceiling (fireflies, +Inf)")
 

@@ -21,6 +21,7 @@ params:
   emission_surface_motion: 2.0
   emission_sample_hold: true
   emission_hold_clamp: true
+  emission_restart: true
   max_history: 32
   variance_history: 4
   spatial_filters_color: false

@@ -41,6 +41,7 @@ params:
   emission_surface_motion: 2.0
   emission_sample_hold: true
   emission_hold_clamp: true
+  emission_restart: true
   temperature: 0.0
   fallback_3x3: true
   history_at_sample: false

@@ -148,6 +148,10 @@ def _rgb(x: Tensor) -> Tensor:
 # samples: an emitter about an input pixel wide or smaller; 1 missed glass_shelf_x2's emitter (SVGF energy 0.81),
 # 4 reached a large light's rim (diffuse box -0.5 dB; docs/DENOISERS.md "Emission of sub-pixel emitters at 2x")
 HOLD_MAX_EMITTING = 2.0
+# emission_change's floor (ReLAX on val96, energy): 0.35 restarts glossy_gallery_x2's lamp rims under the orbit
+# (0.967), 0.8 brings the light switch back slower (0.977); 0.65: 0.970 and 0.991 (docs/DENOISERS.md "A lamp that
+# switches on at 2x")
+EMISSION_CHANGE_FLOOR = 0.65
 MAX_COUNT = 1024.0  # the count only sets alpha = 1 / n until 1 / n < factor_alpha: any cap above 1 / 0.01 is exact
 
 
@@ -278,6 +282,17 @@ def hold_emission(emission: Tensor, hit: Tensor, previous: Tensor, motion: Tenso
     return lerp(lerp(start, warped, keep), sample, inside)
 
 
+def emission_change(now: Tensor, prev: Tensor, hit: Tensor) -> Tensor:
+    """(B, 1, Ho, Wo) in [0, 1]: how much the emission at output size changed against its history, from
+    lambda = |sum now - sum prev| / max(both) over the 3x3 box of surface output pixels (``hit``; A-SVGF's
+    normalised temporal gradient, here of the noise-free emission), rescaled so that lambda at or below
+    ``EMISSION_CHANGE_FLOOR`` (a rim's jitter aliasing) gives 0 and 1 stays 1."""
+    s_now = box_sum(now.sum(1, keepdim=True) * hit, 1)
+    s_prev = box_sum(prev.sum(1, keepdim=True) * hit, 1)
+    lam = (s_now - s_prev).abs() / torch.maximum(s_now, s_prev).clamp_min(1e-6) * hit
+    return ((lam - EMISSION_CHANGE_FLOOR) / (1 - EMISSION_CHANGE_FLOOR)).clamp(0, 1)
+
+
 def emitter_motion(emission: Tensor, hit: Tensor, motion: Tensor) -> Tensor:
     """Per input pixel, the motion (B, 2, H, W) of the brightest emitting surface sample of its 3x3 (its own
     where none emits): the pixels around a small emitter follow it, not the wall behind it (UE4 TAA's
@@ -361,7 +376,7 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
                         jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma,
                         history_ok: Tensor | None = None, illumination_jitter: Tensor | None = None,
                         emission_hold: bool = False, emission_hold_clamp: bool = True,
-                        history_mode: str = "bilinear") -> tuple[Tensor, Tensor]:
+                        history_mode: str = "bilinear", emission_restart: bool = False) -> tuple[Tensor, Tensor]:
     """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
     docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
 
@@ -405,6 +420,9 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
         prev = _rgb(torch.minimum(torch.maximum(_ycocg(warped[:, :-1]), _gather(lo, index, out_size)),
                                   _gather(hi, index, out_size)))
         a = torch.maximum(weight / n.clamp_min(1e-6), alpha * weight)
+        if emission_restart:  # where the emission changed, towards this frame's reconstruction (a fresh start's value)
+            a_e = torch.maximum(a, emission_change(now[:, e], prev[:, e], _gather(hit, index, out_size)))
+            a = torch.cat([a.expand(-1, c - 3, -1, -1), a_e.expand(-1, 3, -1, -1)], 1)
         acc = prev + a * (now - prev)
         if emission_hold:
             held = hold_emission(cur[:, e], hit, previous[:, e].to(cur.dtype), m, keep, start[:, e], sample, inside,
@@ -453,7 +471,8 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
                                    illumination_jitter=jitter,
                                    emission_hold=bool(getattr(params, "emission_sample_hold", False)),
                                    emission_hold_clamp=bool(getattr(params, "emission_hold_clamp", True)),
-                                   history_mode=history_mode(params))
+                                   history_mode=history_mode(params),
+                                   emission_restart=bool(getattr(params, "emission_restart", False)))
     state = None
     if supersample:
         current = torch.cat(list(factors) + ([] if emission is None else [emission]), 1)

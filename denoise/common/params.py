@@ -74,6 +74,14 @@ def emission_hold_clamp_setting():
                    "lingers until then)", "this project (docs/DENOISERS.md 'Emission of sub-pixel emitters at 2x')")
 
 
+def emission_restart_setting():
+    return setting(True, "upscaling (factors at output size): where the emission's 3x3 sum over output pixels "
+                   "changed against its history (abs(now - history) / max of both, above 0.65, rescaled to [0, 1]: the "
+                   "emission's own temporal gradient), its history is replaced by this frame's reconstruction by "
+                   "that much (a lamp that switches on or off is there at once instead of fading over ~10 frames)",
+                   "this project (docs/DENOISERS.md 'A lamp that switches on at 2x')")
+
+
 # the firefly clamp (denoise/common/firefly.py), measured on val 1x (docs/DENOISERS.md "Firefly clamp"): the
 # temporal filters' ratio with their history's bound, the spatial-only bilateral's a tighter one (it gains from it)
 FIREFLY_RATIO_TEMPORAL = 2.5

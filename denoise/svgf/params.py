@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 from torch import Tensor
 
-from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_minmax_box_setting,
+from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_restart_setting, emission_minmax_box_setting,
                              factor_history_bicubic_setting,
                              emission_sample_hold_setting,
                              emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
@@ -63,6 +63,7 @@ class SVGFParams(ParamsBase):
     emission_surface_motion: float = emission_surface_motion_setting()
     emission_sample_hold: bool = emission_sample_hold_setting()
     emission_hold_clamp: bool = emission_hold_clamp_setting()
+    emission_restart: bool = emission_restart_setting()
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))
