@@ -2,7 +2,8 @@
 docs/DENOISERS.md "A lamp that switches on at 2x"). On a real 2x render of a light switch (static camera; at frame 2
 the ceiling light goes off and a side lamp on), the history blended at ``factor_alpha`` shows the lamp that came on
 at a fraction of its radiance for many frames (0.57 of the reference's light near the lamp at the switch, 0.81 three
-frames later); restarted where the emission's 3x3 sum changed, more of it is there at once (0.70, then 0.89). SVGF and ReLAX (A-SVGF restarts its factors from its own lambda as well: test_asvgf_emission_antilag.py).
+frames later); restarted where the emission's 3x3 sum changed, more of it is there at once (0.70, then 0.89). SVGF
+and ReLAX (A-SVGF restarts its factors from its own lambda as well: test_asvgf_emission_antilag.py).
 """
 
 from __future__ import annotations

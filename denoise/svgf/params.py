@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 from torch import Tensor
 
-from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_restart_setting, emission_minmax_box_setting,
+from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_minmax_box_setting,
+                             emission_restart_setting,
                              factor_history_bicubic_setting,
                              emission_sample_hold_setting,
                              emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
