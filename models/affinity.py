@@ -13,6 +13,8 @@ Features"): a small U-Net drives the project's filters. Drawn in the order of :m
     temporal blend                          T = H' + alpha (L - H'),  alpha = max(1 / h, alpha_min) ^ exp(d)
     a-trous level k (step 2^k)              S <- sum_q k_q a_q S_q / sum_q k_q a_q over 5x5 q (B3 spline k_q),
                                             a_q = exp(-b_k |f_kp - f_kq|^2) hit_q, a_p = w_k
+    energy (energy_radius r)                S <- S x clamp(sum_window lum T / sum_window lum S, 0.8, 1.25), the
+                                            sums over (2r + 1)^2 windows of surface pixels (:func:`conserve_energy`)
     remodulate (denoise.common.modulation)  S x supersampled albedo + emission, at output size (TAAU path when
                                             upscaling): one model serves every scale
     history                                 T (``feedback: temporal``, SVGF's) or S (``output``, the paper's
@@ -140,6 +142,33 @@ def atrous_affinity(x: Tensor, features: Tensor, bandwidth: Tensor, centre: Tens
             num = num + wq * px.tap(dx, dy)
             den = den + wq
     return num / den.clamp_min(1e-12)
+
+
+ENERGY_LIMIT = 1.25  # conserve_energy's ratio range [1 / limit, limit]: it restores lost light, it does not relight
+
+
+def window_sum(x: Tensor, radius: int) -> Tensor:
+    """Mean of ``x`` (B, C, H, W) over the (2 radius + 1)^2 window around each pixel, inside the image (two
+    separable box passes of 2 radius + 1 taps, ONNX AveragePool)."""
+    k = 2 * radius + 1
+    x = F.avg_pool2d(x, (1, k), 1, (0, radius), count_include_pad=False)
+    return F.avg_pool2d(x, (k, 1), 1, (radius, 0), count_include_pad=False)
+
+
+def conserve_energy(filtered: Tensor, temporal: Tensor, hit: Tensor, radius: int) -> Tensor:
+    """``filtered`` (B, 3, H, W) rescaled on surfaces (``hit``) so that its luminance over every window of
+    :func:`window_sum` equals that of ``temporal``, the blend it was filtered from (ratio clamped to
+    [1 / ENERGY_LIMIT, ENERGY_LIMIT]). A normalised kernel keeps energy only where its weights are symmetric; the
+    learnt per-pixel bandwidths and centre weights are not, and where light arrives as sparse bright samples (a
+    room lit through its windows, many small lamps) the levels keep them out of their dark neighbours while
+    averaging them down: measured 0.90 of the temporal blend's light after the levels on test light_corridor_x1
+    (docs/MODELS.md "Energy of the learnt kernels"). The window is wider than the open levels' reach (2 (1 + 2 +
+    4) = 14 px), so the light the levels moved stays inside it, and the temporal blend's noise averages out."""
+    m = hit.to(filtered.dtype)
+    lt = window_sum(luminance(temporal).clamp_min(0) * m, radius)
+    lf = window_sum(luminance(filtered).clamp_min(0) * m, radius)
+    ratio = ((lt + 1e-6) / (lf + 1e-6)).clamp(1 / ENERGY_LIMIT, ENERGY_LIMIT)
+    return torch.where(hit > 0, filtered * ratio, filtered)
 
 
 def temporal_kernel(history: Tensor, confidence: Tensor, features: Tensor, bandwidth: Tensor, spread: Tensor
@@ -277,6 +306,9 @@ class AffinityDenoiser(nn.Module):
             filtered = atrous_affinity(filtered, features[level], bandwidths[level], centres[level], guide.hit,
                                        2 ** level, kernel)
 
+        if cfg.energy_radius > 0:
+            filtered = conserve_energy(filtered, temporal, guide.hit, cfg.energy_radius)
+
         out, factor_state = remodulate([filtered], [demod.factor], demod.emission, demod.color, guide.hit,
                                        cfg.albedo_eps, frame, cfg,
                                        None if state.factors is None else state.factors.to(dtype), conf, ok,
@@ -334,7 +366,9 @@ def macs_per_output_pixel(model: AffinityDenoiser, in_size: tuple[int, int] = (6
                        + 40  # demodulation, blend, feature and parameter maps
                        # gradient_input, per 3x3 stratum: the 9-way brightest pick, 3 a-trous iterations of 9 taps
                        # (~16 each: depth, normal and validity weights), lambda; and the luminance
-                       + ((9 * 3 + 3 * 9 * 16 + 10) / 9 + 5 if cfg.gradient_input else 0))
+                       + ((9 * 3 + 3 * 9 * 16 + 10) / 9 + 5 if cfg.gradient_input else 0)
+                       # energy_radius: two luminances, two separable box sums of 2 x (2r + 1) taps, the ratio
+                       + (2 * 3 + 2 * 2 * (2 * cfg.energy_radius + 1) + 6 if cfg.energy_radius > 0 else 0))
     upscaled = (wo, ho) != (w, h)
     # remodulation: TAAU gather of 7 factor channels (2 x 3 taps) + bicubic of the illumination (16 x 3) + the
     # blend at output size; at input size the factors' 3x3 box statistics (2 x 9 x 6) and their blend

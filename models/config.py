@@ -12,7 +12,7 @@ from rtdenoise.denoise.common.reproject import ReprojectConfig
 # G-buffer inputs the network can take (each optional: a diffuse-only model drops the specular ones).
 # AffinityConfig fields that change no weight's shape or meaning: a bench or a user may set them on a trained model
 # (``rtdenoise bench`` methods.overrides, :func:`rtdenoise.app.methods.run_method`)
-RUNTIME_SETTINGS = ("emission_surface_motion", "emission_sample_hold", "emission_hold_clamp", "emission_restart",
+RUNTIME_SETTINGS = ("energy_radius", "emission_surface_motion", "emission_sample_hold", "emission_hold_clamp", "emission_restart",
                     "max_radiance")
 MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "emission", "jitter")
 
@@ -68,6 +68,11 @@ class AffinityConfig(Strict):
     feedback: Literal["output", "temporal"] = Field("temporal", description="what the history keeps: the filtered "
                                                     "output (the paper's recursive filter) or the temporal blend "
                                                     "before the a-trous levels (SVGF's feedback_level -1)")
+    energy_radius: int = Field(16, ge=0, le=256, description="the a-trous output's illumination is rescaled so "
+                               "that its luminance summed over every (2r + 1)^2 window of surface pixels equals the "
+                               "temporal blend's (the ratio clamped to [0.8, 1.25]): learnt kernels that keep a "
+                               "bright sample out of its neighbours lose its light (models/affinity.py "
+                               "conserve_energy); 0: off, the form the committed model was trained with")
     # the remodulation (denoise/common/modulation.py): same meaning and defaults as the filters' settings
     supersample_factors: bool = Field(True, description="remodulate with albedo/emission accumulated over frames")
     factors_at_output: bool = Field(True, description="upscaling: accumulate those factors at output size (TAAU)")

@@ -1,0 +1,85 @@
+"""The affinity network keeps the light its learnt a-trous kernels move (models/affinity.py ``conserve_energy``,
+``energy_radius``; docs/MODELS.md "Energy of the learnt kernels"). A normalised kernel keeps energy only where its
+weights are symmetric; the learnt per-pixel bandwidths and centre weights are not, so where light arrives as sparse
+bright samples the levels average a lit sample down while keeping it out of its dark neighbours. Real renders only:
+a small light_corridor render (many small lamps) and the conformance room."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import torch
+
+from rtdenoise.evaluate import evaluate_frames
+from rtdenoise.metrics import psnr
+from rtdenoise.models.affinity import ENERGY_LIMIT, conserve_energy, window_sum
+from rtdenoise.models.infer import build_model, load_model, run_sequence
+from rtdenoise.sequence import Sequence
+
+pytestmark = pytest.mark.usefixtures("one_thread")
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def corridor(render_sequence):
+    """Many small lights along a corridor: light that arrives as sparse bright samples."""
+    return Sequence(render_sequence("light_corridor", frames=8, output_size=(64, 64), reference_spp=64))
+
+
+@pytest.fixture(scope="module")
+def committed():
+    return load_model(ROOT / "models" / "checkpoints" / "affinity.pt")
+
+
+def with_radius(model, radius: int):
+    m = build_model(model.cfg.model_copy(update={"energy_radius": radius})).eval()
+    m.load_state_dict(model.state_dict())
+    return m
+
+
+def scores(model, seq):
+    with torch.no_grad():
+        outs = list(run_sequence(model, seq))
+    return evaluate_frames(outs, seq, with_flip=False, regions=False)["mean"]
+
+
+def test_the_rescaled_illumination_keeps_the_temporal_blends_light(room):
+    """On a real frame: the frame's illumination as the temporal blend, a 5x5 box blur of it with its brightest
+    tenth at 0.8 as the filtered one (a filter that lost light where it is bright: 18 % of the frame's); the
+    rescale brings the frame's light back within 0.5 % and changes nothing on the background."""
+    from rtdenoise.denoise.common.color import luminance
+    from rtdenoise.denoise.common.modulation import demodulate
+
+    d = demodulate(room[3], 65504.0, 1e-3)
+    t, hit = d.illumination, d.guide.hit
+    lum = luminance(t)
+    blurred = torch.nn.functional.avg_pool2d(t, 5, 1, 2, count_include_pad=False)
+    lost = torch.where(lum > lum.quantile(0.9), blurred * 0.8, blurred)
+    out = conserve_energy(lost, t, hit, 16)
+    m = hit.to(t.dtype)
+
+    def light(x):
+        return float((luminance(x) * m).sum())
+
+    before, after = light(lost) / light(t), light(out) / light(t)
+    assert before < 0.975 and abs(after - 1) < 0.005, (before, after)
+    bg = hit.expand_as(out) == 0
+    assert torch.equal(out[bg], lost[bg])
+    assert (window_sum(m, 16) > 0).all() and ENERGY_LIMIT > 1
+
+
+def test_the_committed_network_keeps_the_light_of_many_small_lamps(committed, corridor):
+    """Energy (mean output / mean reference) of the committed weights with and without the rescale: measured 0.970
+    against 0.911, PSNR 19.20 against 19.24 dB."""
+    on, off = scores(committed, corridor), scores(with_radius(committed, 0), corridor)
+    assert on["energy"] >= 0.96 and on["energy"] > off["energy"] + 0.04, (on["energy"], off["energy"])
+    assert on["psnr"] > off["psnr"] - 0.1, (on["psnr"], off["psnr"])
+
+
+def test_the_rescale_does_not_darken_or_brighten_a_diffuse_room(committed):
+    """The conformance room (an independent renderer): energy closer to 1, PSNR within 0.1 dB."""
+    seq = Sequence(ROOT / "tests" / "data" / "conformance" / "room_x1")
+    on, off = scores(committed, seq), scores(with_radius(committed, 0), seq)
+    assert abs(on["energy"] - 1) < abs(off["energy"] - 1), (on["energy"], off["energy"])
+    assert on["psnr"] > off["psnr"] - 0.1, (on["psnr"], off["psnr"])
