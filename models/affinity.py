@@ -13,8 +13,10 @@ Features"): a small U-Net drives the project's filters. Drawn in the order of :m
     temporal blend                          T = H' + alpha (L - H'),  alpha = max(1 / h, alpha_min) ^ exp(d)
     a-trous level k (step 2^k)              S <- sum_q k_q a_q S_q / sum_q k_q a_q over 5x5 q (B3 spline k_q),
                                             a_q = exp(-b_k |f_kp - f_kq|^2) hit_q, a_p = w_k
-    energy (energy_radius r)                S <- S x clamp(sum_window lum T / sum_window lum S, 0.8, 1.25), the
-                                            sums over (2r + 1)^2 windows of surface pixels (:func:`conserve_energy`)
+    energy (energy_radius r)                T and S keep the light of what they came from: T that of the blend at
+                                            alpha0 (``energy_blend``), S that of T; x clamp(sum_window lum ref /
+                                            sum_window lum x, 0.8, 1.25) over (2r + 1)^2 windows of surface pixels
+                                            (:func:`conserve_energy`)
     remodulate (denoise.common.modulation)  S x supersampled albedo + emission, at output size (TAAU path when
                                             upscaling): one model serves every scale
     history                                 T (``feedback: temporal``, SVGF's) or S (``output``, the paper's
@@ -157,8 +159,10 @@ def window_sum(x: Tensor, radius: int) -> Tensor:
 
 def conserve_energy(filtered: Tensor, temporal: Tensor, hit: Tensor, radius: int) -> Tensor:
     """``filtered`` (B, 3, H, W) rescaled on surfaces (``hit``) so that its luminance over every window of
-    :func:`window_sum` equals that of ``temporal``, the blend it was filtered from (ratio clamped to
-    [1 / ENERGY_LIMIT, ENERGY_LIMIT]). A normalised kernel keeps energy only where its weights are symmetric; the
+    :func:`window_sum` equals that of ``temporal``, what it was made from (ratio clamped to
+    [1 / ENERGY_LIMIT, ENERGY_LIMIT]): the a-trous output against the temporal blend, and (``energy_blend``) the
+    blend at the learnt per-pixel weight against the blend at the schedule alpha0, whose expectation is the
+    input's. A normalised kernel keeps energy only where its weights are symmetric; the
     learnt per-pixel bandwidths and centre weights are not, and where light arrives as sparse bright samples (a
     room lit through its windows, many small lamps) the levels keep them out of their dark neighbours while
     averaging them down: measured 0.90 of the temporal blend's light after the levels on test light_corridor_x1
@@ -298,6 +302,8 @@ class AffinityDenoiser(nn.Module):
             alpha0 = alpha0 + antilag * (1 - alpha0)
         alpha = alpha0 ** torch.exp(blend.clamp(-4, 4))  # alpha0 = 1 (no history) stays 1
         temporal = history + alpha * (illum - history)
+        if cfg.energy_radius > 0 and cfg.energy_blend:  # the learnt blend weight against the schedule it scales
+            temporal = conserve_energy(temporal, history + alpha0 * (illum - history), guide.hit, cfg.energy_radius)
 
         # spatial: a-trous levels of feature-affinity taps
         filtered = temporal
@@ -367,8 +373,10 @@ def macs_per_output_pixel(model: AffinityDenoiser, in_size: tuple[int, int] = (6
                        # gradient_input, per 3x3 stratum: the 9-way brightest pick, 3 a-trous iterations of 9 taps
                        # (~16 each: depth, normal and validity weights), lambda; and the luminance
                        + ((9 * 3 + 3 * 9 * 16 + 10) / 9 + 5 if cfg.gradient_input else 0)
-                       # energy_radius: two luminances, two separable box sums of 2 x (2r + 1) taps, the ratio
-                       + (2 * 3 + 2 * 2 * (2 * cfg.energy_radius + 1) + 6 if cfg.energy_radius > 0 else 0))
+                       # energy_radius, per rescale (the a-trous output; the temporal blend with energy_blend): two
+                       # luminances, two separable box sums of 2 x (2r + 1) taps, the ratio
+                       + ((1 + int(cfg.energy_blend)) * (2 * 3 + 2 * 2 * (2 * cfg.energy_radius + 1) + 6)
+                          if cfg.energy_radius > 0 else 0))
     upscaled = (wo, ho) != (w, h)
     # remodulation: TAAU gather of 7 factor channels (2 x 3 taps) + bicubic of the illumination (16 x 3) + the
     # blend at output size; at input size the factors' 3x3 box statistics (2 x 9 x 6) and their blend

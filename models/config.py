@@ -12,8 +12,8 @@ from rtdenoise.denoise.common.reproject import ReprojectConfig
 # G-buffer inputs the network can take (each optional: a diffuse-only model drops the specular ones).
 # AffinityConfig fields that change no weight's shape or meaning: a bench or a user may set them on a trained model
 # (``rtdenoise bench`` methods.overrides, :func:`rtdenoise.app.methods.run_method`)
-RUNTIME_SETTINGS = ("energy_radius", "emission_surface_motion", "emission_sample_hold", "emission_hold_clamp", "emission_restart",
-                    "max_radiance")
+RUNTIME_SETTINGS = ("energy_radius", "energy_blend", "emission_surface_motion", "emission_sample_hold",
+                    "emission_hold_clamp", "emission_restart", "max_radiance")
 MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "emission", "jitter")
 
 # Width of each size: (low-res feature width, full-res U-Net widths level 1/2/3). Chosen so that MAC per output
@@ -73,6 +73,10 @@ class AffinityConfig(Strict):
                                "temporal blend's (the ratio clamped to [0.8, 1.25]): learnt kernels that keep a "
                                "bright sample out of its neighbours lose its light (models/affinity.py "
                                "conserve_energy); 0: off, the form the committed model was trained with")
+    energy_blend: bool = Field(True, description="with energy_radius: the temporal blend too keeps the light of "
+                               "the blend at the schedule alpha0 that its learnt per-pixel weight scales (a weight "
+                               "that keeps bright samples out of the history darkens it frame after frame, as it is "
+                               "fed back); false: only the a-trous output is rescaled")
     # the remodulation (denoise/common/modulation.py): same meaning and defaults as the filters' settings
     supersample_factors: bool = Field(True, description="remodulate with albedo/emission accumulated over frames")
     factors_at_output: bool = Field(True, description="upscaling: accumulate those factors at output size (TAAU)")

@@ -32,8 +32,9 @@ def committed():
     return load_model(ROOT / "models" / "checkpoints" / "affinity.pt")
 
 
-def with_radius(model, radius: int):
-    m = build_model(model.cfg.model_copy(update={"energy_radius": radius})).eval()
+def with_radius(model, radius: int, blend: bool | None = None):
+    update = {"energy_radius": radius, **({} if blend is None else {"energy_blend": blend})}
+    m = build_model(model.cfg.model_copy(update=update)).eval()
     m.load_state_dict(model.state_dict())
     return m
 
@@ -70,11 +71,22 @@ def test_the_rescaled_illumination_keeps_the_temporal_blends_light(room):
 
 
 def test_the_committed_network_keeps_the_light_of_many_small_lamps(committed, corridor):
-    """Energy (mean output / mean reference) of the committed weights with and without the rescale: measured 0.970
-    against 0.911, PSNR 19.20 against 19.24 dB."""
-    on, off = scores(committed, corridor), scores(with_radius(committed, 0), corridor)
+    """Energy (mean output / mean reference) of the committed weights, the a-trous output rescaled
+    (``energy_blend`` false) against no rescale: measured 0.970 against 0.911, PSNR 19.20 against 19.24 dB."""
+    on, off = scores(with_radius(committed, 16, blend=False), corridor), scores(with_radius(committed, 0), corridor)
     assert on["energy"] >= 0.96 and on["energy"] > off["energy"] + 0.04, (on["energy"], off["energy"])
     assert on["psnr"] > off["psnr"] - 0.1, (on["psnr"], off["psnr"])
+
+
+def test_the_temporal_blend_keeps_the_light_of_many_small_lamps(committed, corridor):
+    """The learnt blend weight keeps bright samples out of the history, and the history is fed back, so without
+    its rescale (``energy_blend``, the default) the light falls frame after frame: measured 1.005 with it, 0.970
+    without (a-trous rescale only). It costs PSNR here, where the samples it keeps out are the corridor's
+    fireflies: 18.90 against 19.20 dB (docs/MODELS.md "Energy of the learnt kernels")."""
+    assert committed.cfg.energy_blend and committed.cfg.energy_radius == 16
+    on, off = scores(committed, corridor), scores(with_radius(committed, 16, blend=False), corridor)
+    assert 0.97 <= on["energy"] <= 1.03 and abs(on["energy"] - 1) < abs(off["energy"] - 1), (on["energy"], off["energy"])
+    assert on["psnr"] > off["psnr"] - 0.5, (on["psnr"], off["psnr"])
 
 
 def test_the_rescale_does_not_darken_or_brighten_a_diffuse_room(committed):
