@@ -199,9 +199,10 @@ def test_bench_killed_and_rerun_equals_an_uninterrupted_bench(tmp_path, conforma
         "sequences": [str(conformance_dir / "room_x1")], "repeats": 1, "memory": False, "flip": False,
         "frame_pngs": False, "live_levels": [],
         "methods": [{"name": "noisy", "method": "noisy"}, {"name": "svgf", "method": "svgf"}]}))
-    run("bench", cfg, "--out", tmp_path / "clean")
+    work_s = run("bench", cfg, "--out", tmp_path / "clean", started=lambda: (tmp_path / "clean.partial").exists())
     out = tmp_path / "killed"
-    assert kill_during(["bench", cfg, "--out", out], lambda: (tmp_path / "killed.partial").exists(), 2.0, seed=5)
+    # a fixed delay lands after the end on a quiet machine: kill within the clean run's own time from its start
+    kill_before_done(["bench", cfg, "--out", out], lambda: (tmp_path / "killed.partial").exists(), out, work_s, seed=5)
     assert not out.exists()
     run("bench", cfg, "--out", out, "--overwrite")
     a, b = (json.loads((d / "results.json").read_text())["sequences"]["room_x1"]["methods"]
