@@ -16,7 +16,7 @@ Features"): a small U-Net drives the project's filters. Drawn in the order of :m
     energy (energy_radius r)                T and S keep the light of what they came from: T that of the blend at
                                             alpha0 (``energy_blend``), S that of T; x clamp(sum_window lum ref /
                                             sum_window lum x, 0.8, 1.25) over (2r + 1)^2 windows of surface pixels
-                                            (:func:`conserve_energy`)
+                                            (denoise/common/modulation.py keep_light)
     remodulate (denoise.common.modulation)  S x supersampled albedo + emission, at output size (TAAU path when
                                             upscaling): one model serves every scale
     history                                 T (``feedback: temporal``, SVGF's) or S (``output``, the paper's
@@ -50,7 +50,7 @@ from torch import Tensor, nn
 from rtdenoise.denoise.asvgf.gradients import antilag_lambda, filter_gradients, sample_gradients, to_full_res
 from rtdenoise.denoise.common.atrous import B3_SPLINE, GAUSS3_VARIANCE
 from rtdenoise.denoise.common.color import luminance, sanitize_radiance
-from rtdenoise.denoise.common.modulation import demodulate, remodulate
+from rtdenoise.denoise.common.modulation import demodulate, keep_light, remodulate
 from rtdenoise.denoise.common.precision import storer
 from rtdenoise.denoise.common.reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
 from rtdenoise.denoise.common.state import carried, select_history, validity
@@ -144,35 +144,6 @@ def atrous_affinity(x: Tensor, features: Tensor, bandwidth: Tensor, centre: Tens
             num = num + wq * px.tap(dx, dy)
             den = den + wq
     return num / den.clamp_min(1e-12)
-
-
-ENERGY_LIMIT = 1.25  # conserve_energy's ratio range [1 / limit, limit]: it restores lost light, it does not relight
-
-
-def window_sum(x: Tensor, radius: int) -> Tensor:
-    """Mean of ``x`` (B, C, H, W) over the (2 radius + 1)^2 window around each pixel, inside the image (two
-    separable box passes of 2 radius + 1 taps, ONNX AveragePool)."""
-    k = 2 * radius + 1
-    x = F.avg_pool2d(x, (1, k), 1, (0, radius), count_include_pad=False)
-    return F.avg_pool2d(x, (k, 1), 1, (radius, 0), count_include_pad=False)
-
-
-def conserve_energy(filtered: Tensor, temporal: Tensor, hit: Tensor, radius: int) -> Tensor:
-    """``filtered`` (B, 3, H, W) rescaled on surfaces (``hit``) so that its luminance over every window of
-    :func:`window_sum` equals that of ``temporal``, what it was made from (ratio clamped to
-    [1 / ENERGY_LIMIT, ENERGY_LIMIT]): the a-trous output against the temporal blend, and (``energy_blend``) the
-    blend at the learnt per-pixel weight against the blend at the schedule alpha0, whose expectation is the
-    input's. A normalised kernel keeps energy only where its weights are symmetric; the
-    learnt per-pixel bandwidths and centre weights are not, and where light arrives as sparse bright samples (a
-    room lit through its windows, many small lamps) the levels keep them out of their dark neighbours while
-    averaging them down: measured 0.90 of the temporal blend's light after the levels on test light_corridor_x1
-    (docs/MODELS.md "Energy of the learnt kernels"). The window is wider than the open levels' reach (2 (1 + 2 +
-    4) = 14 px), so the light the levels moved stays inside it, and the temporal blend's noise averages out."""
-    m = hit.to(filtered.dtype)
-    lt = window_sum(luminance(temporal).clamp_min(0) * m, radius)
-    lf = window_sum(luminance(filtered).clamp_min(0) * m, radius)
-    ratio = ((lt + 1e-6) / (lf + 1e-6)).clamp(1 / ENERGY_LIMIT, ENERGY_LIMIT)
-    return torch.where(hit > 0, filtered * ratio, filtered)
 
 
 def temporal_kernel(history: Tensor, confidence: Tensor, features: Tensor, bandwidth: Tensor, spread: Tensor
@@ -303,7 +274,7 @@ class AffinityDenoiser(nn.Module):
         alpha = alpha0 ** torch.exp(blend.clamp(-4, 4))  # alpha0 = 1 (no history) stays 1
         temporal = history + alpha * (illum - history)
         if cfg.energy_radius > 0 and cfg.energy_blend:  # the learnt blend weight against the schedule it scales
-            temporal = conserve_energy(temporal, history + alpha0 * (illum - history), guide.hit, cfg.energy_radius)
+            temporal = keep_light(temporal, history + alpha0 * (illum - history), guide.hit, cfg.energy_radius)
 
         # spatial: a-trous levels of feature-affinity taps
         filtered = temporal
@@ -313,7 +284,7 @@ class AffinityDenoiser(nn.Module):
                                        2 ** level, kernel)
 
         if cfg.energy_radius > 0:
-            filtered = conserve_energy(filtered, temporal, guide.hit, cfg.energy_radius)
+            filtered = keep_light(filtered, temporal, guide.hit, cfg.energy_radius)
 
         out, factor_state = remodulate([filtered], [demod.factor], demod.emission, demod.color, guide.hit,
                                        cfg.albedo_eps, frame, cfg,
@@ -381,6 +352,8 @@ def macs_per_output_pixel(model: AffinityDenoiser, in_size: tuple[int, int] = (6
     # remodulation: TAAU gather of 7 factor channels (2 x 3 taps) + bicubic of the illumination (16 x 3) + the
     # blend at output size; at input size the factors' 3x3 box statistics (2 x 9 x 6) and their blend
     per_output_pixel = 2 * 3 * 7 + 16 * 3 + 30 if upscaled else 2 * 9 * 6 + 30
+    if upscaled and cfg.factor_energy_radius > 0:  # keep_light of the remodulated light, at output size
+        per_output_pixel += 3 * 3 + 16 * 3 + 2 * 3 + 2 * 2 * (2 * cfg.factor_energy_radius + 1) + 6
     filters = per_input_pixel * (w * h) / (wo * ho) + per_output_pixel
     cnn = total[0] / (wo * ho)
     return {"cnn": cnn, "filters": filters, "total": cnn + filters}

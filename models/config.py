@@ -13,7 +13,7 @@ from rtdenoise.denoise.common.reproject import ReprojectConfig
 # AffinityConfig fields that change no weight's shape or meaning: a bench or a user may set them on a trained model
 # (``rtdenoise bench`` methods.overrides, :func:`rtdenoise.app.methods.run_method`)
 RUNTIME_SETTINGS = ("energy_radius", "energy_blend", "emission_surface_motion", "emission_sample_hold",
-                    "emission_hold_clamp", "emission_restart", "max_radiance")
+                    "emission_hold_clamp", "emission_restart", "factor_energy_radius", "max_radiance")
 MODEL_INPUTS = ("albedo", "specular_albedo", "normal", "depth", "roughness", "motion", "emission", "jitter")
 
 # Width of each size: (low-res feature width, full-res U-Net widths level 1/2/3). Chosen so that MAC per output
@@ -71,8 +71,8 @@ class AffinityConfig(Strict):
     energy_radius: int = Field(16, ge=0, le=256, description="the a-trous output's illumination is rescaled so "
                                "that its luminance summed over every (2r + 1)^2 window of surface pixels equals the "
                                "temporal blend's (the ratio clamped to [0.8, 1.25]): learnt kernels that keep a "
-                               "bright sample out of its neighbours lose its light (models/affinity.py "
-                               "conserve_energy); 0: off, the form the committed model was trained with")
+                               "bright sample out of its neighbours lose its light (keep_light in "
+                               "denoise/common/modulation.py); 0: off, the form the committed model was trained with")
     energy_blend: bool = Field(True, description="with energy_radius: the temporal blend too keeps the light of "
                                "the blend at the schedule alpha0 that its learnt per-pixel weight scales (a weight "
                                "that keeps bright samples out of the history darkens it frame after frame, as it is "
@@ -97,6 +97,10 @@ class AffinityConfig(Strict):
     emission_hold_clamp: bool = Field(True, description="with emission_sample_hold: a held pixel without a sample "
                                       "inside it this frame is clamped to the 3x3 min/max (the filters' setting, "
                                       "denoise/common/params.py)")
+    factor_energy_radius: int = Field(32, ge=0, le=256, description="upscaling: the illumination times the "
+                                      "accumulated factors keeps the light of the illumination times this frame's "
+                                      "factors over every (2r + 1)^2 window (the filters' setting, "
+                                      "denoise/common/params.py; 0: off)")
     emission_restart: bool = Field(True, description="upscaling: where the emission's 3x3 sum changed against its "
                                    "history, the history is replaced by this frame's by that much (the filters' "
                                    "setting, denoise/common/params.py; false: the form the committed model was "

@@ -28,7 +28,7 @@ def test_tiny_bench_holds_every_method_with_finite_numbers(tmp_path, conformance
             assert math.isfinite(r["mean"][k]), (name, k)
         assert r["ms_per_frame_median"] > 0 and len(r["ms_per_frame"]) == 4
         assert r["peak_mib"] is not None and r["peak_mib"] >= 0
-    assert got["neural"]["macs_per_px"] == pytest.approx(19586, rel=0.01)  # the committed affinity network at 1x
+    assert got["neural"]["macs_per_px"] == pytest.approx(19874, rel=0.01)  # the committed affinity network at 1x
     assert got["svgf"]["mean"]["psnr"] > got["noisy"]["mean"]["psnr"] + 5
     assert "taa" in got["svgf+taa"]["desc"] and "taa" not in got["svgf"]["desc"]
     assert got["svgf+taa"]["per_frame"][0]["psnr"] == pytest.approx(got["svgf"]["per_frame"][0]["psnr"])  # no history yet

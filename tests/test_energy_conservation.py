@@ -1,4 +1,4 @@
-"""The affinity network keeps the light its learnt a-trous kernels move (models/affinity.py ``conserve_energy``,
+"""The affinity network keeps the light its learnt a-trous kernels move (``keep_light`` of denoise/common/modulation.py,
 ``energy_radius``; docs/MODELS.md "Energy of the learnt kernels"). A normalised kernel keeps energy only where its
 weights are symmetric; the learnt per-pixel bandwidths and centre weights are not, so where light arrives as sparse
 bright samples the levels average a lit sample down while keeping it out of its dark neighbours. Real renders only:
@@ -13,7 +13,7 @@ import torch
 
 from rtdenoise.evaluate import evaluate_frames
 from rtdenoise.metrics import psnr
-from rtdenoise.models.affinity import ENERGY_LIMIT, conserve_energy, window_sum
+from rtdenoise.denoise.common.modulation import ENERGY_LIMIT, keep_light, window_mean
 from rtdenoise.models.infer import build_model, load_model, run_sequence
 from rtdenoise.sequence import Sequence
 
@@ -57,7 +57,7 @@ def test_the_rescaled_illumination_keeps_the_temporal_blends_light(room):
     lum = luminance(t)
     blurred = torch.nn.functional.avg_pool2d(t, 5, 1, 2, count_include_pad=False)
     lost = torch.where(lum > lum.quantile(0.9), blurred * 0.8, blurred)
-    out = conserve_energy(lost, t, hit, 16)
+    out = keep_light(lost, t, hit, 16)
     m = hit.to(t.dtype)
 
     def light(x):
@@ -67,7 +67,7 @@ def test_the_rescaled_illumination_keeps_the_temporal_blends_light(room):
     assert before < 0.975 and abs(after - 1) < 0.005, (before, after)
     bg = hit.expand_as(out) == 0
     assert torch.equal(out[bg], lost[bg])
-    assert (window_sum(m, 16) > 0).all() and ENERGY_LIMIT > 1
+    assert (window_mean(m, 16) > 0).all() and ENERGY_LIMIT > 1
 
 
 def test_the_committed_network_keeps_the_light_of_many_small_lamps(committed, corridor):
@@ -85,7 +85,8 @@ def test_the_temporal_blend_keeps_the_light_of_many_small_lamps(committed, corri
     fireflies: 18.90 against 19.20 dB (docs/MODELS.md "Energy of the learnt kernels")."""
     assert committed.cfg.energy_blend and committed.cfg.energy_radius == 16
     on, off = scores(committed, corridor), scores(with_radius(committed, 16, blend=False), corridor)
-    assert 0.97 <= on["energy"] <= 1.03 and abs(on["energy"] - 1) < abs(off["energy"] - 1), (on["energy"], off["energy"])
+    e_on, e_off = on["energy"], off["energy"]
+    assert 0.97 <= e_on <= 1.03 and abs(e_on - 1) < abs(e_off - 1), (e_on, e_off)
     assert on["psnr"] > off["psnr"] - 0.5, (on["psnr"], off["psnr"])
 
 

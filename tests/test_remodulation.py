@@ -146,7 +146,7 @@ def test_factors_at_output_size_bring_the_upscaled_output_closer_to_the_referenc
         got[at_output] = [float(psnr(o, r)) for (_, o, _), r in zip(d.run_sequence(seq_x2), refs)]
     gains = [a - b for a, b in zip(got[True], got[False])]
     later = gains[1:]
-    assert gains[0] > -0.15 and min(later) > 0.0 and sum(later) / len(later) > 0.15, f"{method}: PSNR gain per frame {gains}"
+    assert gains[0] > -0.15 and min(later) > 0.0 and sum(later) / len(later) > 0.15, f"{method}: gain per frame {gains}"
 
 
 def upscaled_frame(seq_x2, method):
@@ -222,3 +222,27 @@ def test_upscaled_factors_pass_gradients_and_hold_in_half_precision(method, seq_
             for a, b in zip(low, full):
                 assert a.shape == b.shape and torch.isfinite(a).all()
                 assert float(psnr(a.float(), b)) > 30, f"{method} {dtype}: {float(psnr(a.float(), b)):.1f} dB from fp32"
+
+
+@pytest.fixture(scope="module")
+def rolling_ball_x2(render_sequence):
+    """A textured ball rolling over a tiled floor, 32x32 -> 64x64: albedo and light vary inside an input pixel."""
+    return Sequence(render_sequence("rolling_ball", frames=8, output_size=(64, 64), reference_spp=64, scale=2))
+
+
+@pytest.mark.parametrize("method", ("svgf", "relax"))
+def test_the_factors_at_output_size_keep_the_light_of_this_frames_factors(method, rolling_ball_x2):
+    """``factor_energy_radius`` (docs/DENOISERS.md "Energy of the factors at output size"): the illumination times
+    the factors accumulated at output size is rescaled to the light of the illumination times this frame's factors.
+    SVGF measured 1.024 of the reference's light without, 1.005 with (26.64 -> 26.71 dB)."""
+    from rtdenoise.evaluate import evaluate_frames
+
+    def scores(radius):
+        d = Denoiser(method, Denoiser(method).impl.Params(factor_energy_radius=radius))
+        return evaluate_frames([o for _, o, _ in d.run_sequence(rolling_ball_x2)], rolling_ball_x2, with_flip=False,
+                               regions=False)["mean"]
+
+    on, off = scores(32), scores(0)
+    e_on, e_off = on["energy"], off["energy"]
+    assert abs(e_on - 1) < abs(e_off - 1) and abs(e_on - 1) < 0.02, (e_on, e_off)
+    assert on["psnr"] > off["psnr"] - 0.05, (on["psnr"], off["psnr"])

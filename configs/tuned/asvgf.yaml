@@ -22,6 +22,7 @@ params:
   emission_sample_hold: true
   emission_hold_clamp: true
   emission_restart: true
+  factor_energy_radius: 32
   max_history: 32
   variance_history: 4
   spatial_filters_color: false

@@ -42,6 +42,7 @@ params:
   emission_sample_hold: true
   emission_hold_clamp: true
   emission_restart: true
+  factor_energy_radius: 32
   temperature: 0.0
   fallback_3x3: true
   history_at_sample: false

@@ -63,12 +63,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import torch
+import torch.nn.functional as F
 from torch import Tensor
 
 from rtdenoise.frame import Frame
 from rtdenoise.resample import finite_motion, warp_previous_output
 
-from .color import lerp, rgb_to_ycocg, sanitize_radiance, ycocg_to_rgb
+from .color import lerp, luminance, rgb_to_ycocg, sanitize_radiance, ycocg_to_rgb
 from .gbuffer import Guide, make_guide
 from .inputs import output_size
 from . import precision
@@ -376,7 +377,8 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
                         jitter: Tensor | None, out_size: tuple[int, int], alpha, box_sigma,
                         history_ok: Tensor | None = None, illumination_jitter: Tensor | None = None,
                         emission_hold: bool = False, emission_hold_clamp: bool = True,
-                        history_mode: str = "bilinear", emission_restart: bool = False) -> tuple[Tensor, Tensor]:
+                        history_mode: str = "bilinear", emission_restart: bool = False,
+                        factor_energy_radius: int = 0) -> tuple[Tensor, Tensor]:
     """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
     docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
 
@@ -391,7 +393,9 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     ``emission_hold``: on surfaces near a small emitter (at most ``HOLD_MAX_EMITTING`` emitting samples in the
     nearest sample's 3x3) the emission is held per output pixel (:func:`hold_emission`) instead of blended as
     the factors are; ``emission_hold_clamp`` false: without this frame's 3x3 min/max clamp (:func:`hold_emission`).
-    ``history_mode``: how the history is read (:func:`read_history`).
+    ``history_mode``: how the history is read (:func:`read_history`). ``factor_energy_radius`` > 0: the light
+    of the illumination times the accumulated factors is kept to that times this frame's factors over windows of
+    that radius (:func:`keep_light`).
     """
     zero = torch.zeros_like(color)
     cur = torch.cat([torch.where(hit > 0, f.clamp_min(eps), zero) for f in factors]
@@ -430,13 +434,43 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
             acc = torch.cat([acc[:, :c - 3], torch.where(small, held, acc[:, e])], 1)
         if history_ok is not None:
             acc, n = select_history(history_ok, acc, start), select_history(history_ok, n, weight)
-    k = len(illuminations)
-    out = acc[:, e]
+    at = jitter if illumination_jitter is None else illumination_jitter
+    lit, lit_now = torch.zeros_like(acc[:, e]), torch.zeros_like(color)
     for j, illum in enumerate(illuminations):
         # background illumination is the colour seen: take the surface's neighbours' so a silhouette does not mix it in
         filled = torch.where(hit > 0, illum, box_mean(illum, 1, hit))
-        out = out + to_output_size(filled, out_size, jitter if illumination_jitter is None else illumination_jitter) * acc[:, 3 * j: 3 * j + 3]
-    return out.clamp_min(0), torch.cat([acc, n], 1)
+        lit = lit + to_output_size(filled, out_size, at) * acc[:, 3 * j: 3 * j + 3]
+        lit_now = lit_now + filled * cur[:, 3 * j: 3 * j + 3]
+    if factor_energy_radius > 0:
+        lit = keep_light(lit, to_output_size(lit_now, out_size, at), _gather(hit, index, out_size),
+                         factor_energy_radius)
+    return (acc[:, e] + lit).clamp_min(0), torch.cat([acc, n], 1)
+
+
+ENERGY_LIMIT = 1.25  # keep_light's ratio range [1 / limit, limit]: it restores lost or added light, it does not relight
+
+
+def window_mean(x: Tensor, radius: int) -> Tensor:
+    """Mean of ``x`` (B, C, H, W) over the (2 radius + 1)^2 window around each pixel, inside the image (two
+    separable box passes of 2 radius + 1 taps, ONNX AveragePool)."""
+    k = 2 * radius + 1
+    x = F.avg_pool2d(x, (1, k), 1, (0, radius), count_include_pad=False)
+    return F.avg_pool2d(x, (k, 1), 1, (radius, 0), count_include_pad=False)
+
+
+def keep_light(x: Tensor, like: Tensor, hit: Tensor, radius: int) -> Tensor:
+    """``x`` (B, 3, H, W) rescaled on surfaces (``hit``) so that its luminance summed over every window of
+    :func:`window_mean` equals that of ``like`` (the ratio clamped to [1 / ENERGY_LIMIT, ENERGY_LIMIT]).
+
+    Upscaling, the illumination (filtered at input size, upsampled) times the factors accumulated at output size
+    is not the light of the illumination times this frame's factors, where albedo and light vary together inside
+    an input pixel (docs/DENOISERS.md "Energy of the factors at output size": glass-of-water_x2 1.06 of the
+    reference's light); the affinity network keeps its learnt kernels' light the same way (models/affinity.py)."""
+    m = hit.to(x.dtype)
+    num = window_mean(luminance(like).clamp_min(0) * m, radius)
+    den = window_mean(luminance(x).clamp_min(0) * m, radius)
+    ratio = ((num + 1e-6) / (den + 1e-6)).clamp(1 / ENERGY_LIMIT, ENERGY_LIMIT)
+    return torch.where(hit > 0, x * ratio, x)
 
 
 def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor, hit: Tensor,
@@ -472,7 +506,8 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
                                    emission_hold=bool(getattr(params, "emission_sample_hold", False)),
                                    emission_hold_clamp=bool(getattr(params, "emission_hold_clamp", True)),
                                    history_mode=history_mode(params),
-                                   emission_restart=bool(getattr(params, "emission_restart", False)))
+                                   emission_restart=bool(getattr(params, "emission_restart", False)),
+                                   factor_energy_radius=int(getattr(params, "factor_energy_radius", 0)))
     state = None
     if supersample:
         current = torch.cat(list(factors) + ([] if emission is None else [emission]), 1)

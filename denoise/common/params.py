@@ -74,6 +74,13 @@ def emission_hold_clamp_setting():
                    "lingers until then)", "this project (docs/DENOISERS.md 'Emission of sub-pixel emitters at 2x')")
 
 
+def factor_energy_radius_setting():
+    return setting(32, "upscaling (factors at output size): the illumination times the accumulated factors is "
+                   "rescaled so that its luminance over every (2r + 1)^2 window of output surface pixels equals the "
+                   "illumination times this frame's factors (ratio clamped to [0.8, 1.25]; 0: off)",
+                   "this project (docs/DENOISERS.md 'Energy of the factors at output size')", (0, 256))
+
+
 def emission_restart_setting():
     return setting(True, "upscaling (factors at output size): where the emission's 3x3 sum over output pixels "
                    "changed against its history (abs(now - history) / max of both, above 0.65, rescaled to [0, 1]: the "

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from torch import Tensor
 
 from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_minmax_box_setting,
-                             emission_restart_setting,
+                             emission_restart_setting, factor_energy_radius_setting,
                              factor_history_bicubic_setting,
                              emission_sample_hold_setting,
                              emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
@@ -65,6 +65,7 @@ class SVGFParams(ParamsBase):
     emission_sample_hold: bool = emission_sample_hold_setting()
     emission_hold_clamp: bool = emission_hold_clamp_setting()
     emission_restart: bool = emission_restart_setting()
+    factor_energy_radius: int = factor_energy_radius_setting()
     max_history: int = setting(32, "history length cap (alpha never below 1 / max_history)", "Falcor 32", (1, 1024))
     variance_history: int = setting(4, "below this history length the variance is estimated spatially (7x7)",
                                     "paper/Falcor 4", (0, 64))
