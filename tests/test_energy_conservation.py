@@ -12,8 +12,8 @@ import pytest
 import torch
 
 from rtdenoise.evaluate import evaluate_frames
-from rtdenoise.metrics import psnr
-from rtdenoise.denoise.common.modulation import ENERGY_LIMIT, keep_light, window_mean
+from rtdenoise.denoise.common.modulation import keep_light
+from rtdenoise.denoise.common.taps import window_mean
 from rtdenoise.models.infer import build_model, load_model, run_sequence
 from rtdenoise.sequence import Sequence
 
@@ -67,7 +67,7 @@ def test_the_rescaled_illumination_keeps_the_temporal_blends_light(room):
     assert before < 0.975 and abs(after - 1) < 0.005, (before, after)
     bg = hit.expand_as(out) == 0
     assert torch.equal(out[bg], lost[bg])
-    assert (window_mean(m, 16) > 0).all() and ENERGY_LIMIT > 1
+    assert (window_mean(m, 16) > 0).all()
 
 
 def test_the_committed_network_keeps_the_light_of_many_small_lamps(committed, corridor):

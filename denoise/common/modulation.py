@@ -63,7 +63,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import torch
-import torch.nn.functional as F
 from torch import Tensor
 
 from rtdenoise.frame import Frame
@@ -76,7 +75,7 @@ from . import precision
 from .firefly import clamp_fireflies
 from .reproject import PrevGeometry, ReprojectConfig, previous_coords, reproject
 from .state import select_history
-from .taps import Padded, box_bounds, box_clamp, box_mean, box_sum
+from .taps import Padded, box_bounds, box_clamp, box_mean, box_sum, window_mean
 from .upsample import size_ratio, to_output_size, upscales
 
 
@@ -440,8 +439,12 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
         # background illumination is the colour seen: take the surface's neighbours' so a silhouette does not mix it in
         filled = torch.where(hit > 0, illum, box_mean(illum, 1, hit))
         lit = lit + to_output_size(filled, out_size, at) * acc[:, 3 * j: 3 * j + 3]
-        lit_now = lit_now + filled * cur[:, 3 * j: 3 * j + 3]
+        if factor_energy_radius > 0:
+            lit_now = lit_now + filled * cur[:, 3 * j: 3 * j + 3]
     if factor_energy_radius > 0:
+        # the accumulated factors times an illumination filtered at input size are not the light of this frame's
+        # factors times it where albedo and light vary together inside an input pixel (docs/DENOISERS.md "Energy
+        # of the factors at output size": glass-of-water_x2 1.06 of the reference's light)
         lit = keep_light(lit, to_output_size(lit_now, out_size, at), _gather(hit, index, out_size),
                          factor_energy_radius)
     return (acc[:, e] + lit).clamp_min(0), torch.cat([acc, n], 1)
@@ -450,22 +453,11 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
 ENERGY_LIMIT = 1.25  # keep_light's ratio range [1 / limit, limit]: it restores lost or added light, it does not relight
 
 
-def window_mean(x: Tensor, radius: int) -> Tensor:
-    """Mean of ``x`` (B, C, H, W) over the (2 radius + 1)^2 window around each pixel, inside the image (two
-    separable box passes of 2 radius + 1 taps, ONNX AveragePool)."""
-    k = 2 * radius + 1
-    x = F.avg_pool2d(x, (1, k), 1, (0, radius), count_include_pad=False)
-    return F.avg_pool2d(x, (k, 1), 1, (radius, 0), count_include_pad=False)
-
-
 def keep_light(x: Tensor, like: Tensor, hit: Tensor, radius: int) -> Tensor:
     """``x`` (B, 3, H, W) rescaled on surfaces (``hit``) so that its luminance summed over every window of
-    :func:`window_mean` equals that of ``like`` (the ratio clamped to [1 / ENERGY_LIMIT, ENERGY_LIMIT]).
-
-    Upscaling, the illumination (filtered at input size, upsampled) times the factors accumulated at output size
-    is not the light of the illumination times this frame's factors, where albedo and light vary together inside
-    an input pixel (docs/DENOISERS.md "Energy of the factors at output size": glass-of-water_x2 1.06 of the
-    reference's light); the affinity network keeps its learnt kernels' light the same way (models/affinity.py)."""
+    :func:`window_mean` equals that of ``like``, what it should hold the light of (the ratio clamped to
+    [1 / ENERGY_LIMIT, ENERGY_LIMIT]). Used for the remodulated light at output size (:func:`remodulate_at_output`)
+    and by the affinity network for its temporal blend and a-trous output (models/affinity.py)."""
     m = hit.to(x.dtype)
     num = window_mean(luminance(like).clamp_min(0) * m, radius)
     den = window_mean(luminance(x).clamp_min(0) * m, radius)

@@ -42,6 +42,15 @@ def box_sum(x: Tensor, radius: int) -> Tensor:
     return sum(rows[..., radius + j: radius + j + p.h, :] for j in range(-radius, radius + 1))
 
 
+def window_mean(x: Tensor, radius: int) -> Tensor:
+    """Mean of ``x`` (B, C, H, W) over the (2 radius + 1)^2 window around each pixel, inside the image: two
+    separable average pools (ONNX AveragePool). For the wide windows of the energy rescales (radius 16-32), where
+    :func:`box_sum`'s 2 (2r+1) shifted adds would be as many graph nodes."""
+    k = 2 * radius + 1
+    x = F.avg_pool2d(x, (1, k), 1, (0, radius), count_include_pad=False)
+    return F.avg_pool2d(x, (k, 1), 1, (radius, 0), count_include_pad=False)
+
+
 def box_mean(x: Tensor, radius: int, weight: Tensor) -> Tensor:
     """Weighted (2r+1)^2 box mean sum(w x) / sum(w) over valid taps (``weight`` (B, 1, H, W), 0 = skip)."""
     return box_sum(x * weight, radius) / box_sum(weight, radius).clamp_min(1e-8)
