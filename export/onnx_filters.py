@@ -274,8 +274,11 @@ def _basic_optimise(path: Path) -> None:
     opts.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_BASIC
     tmp = path.with_suffix(".opt.onnx")
     opts.optimized_model_filepath = str(tmp)
-    ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
-    tmp.replace(path)
+    try:
+        ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def _trace_export(step: FilterStep, ex: tuple[Tensor, ...], out: Path, opset: int) -> None:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import glob
 import json
 import os
+import re
 import shutil
 from contextlib import contextmanager
 from pathlib import Path
@@ -132,9 +133,11 @@ def staged_file(path: str | os.PathLike) -> Iterator[Path]:
     renamed to ``path`` when the block completes, and removed when it raises."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    # NAME.tmp<pid>SUFFIX, and what a writer derives from it (NAME.tmp<pid>.opt.onnx of the ONNX optimiser)
+    own = re.compile(rf"{re.escape(path.stem)}\.tmp(\d+)(\..*)?{re.escape(path.suffix)}")
     for stale in path.parent.glob(f"{glob.escape(path.stem)}.tmp*{glob.escape(path.suffix)}"):
-        pid = stale.name[len(path.stem) + 4:len(stale.name) - len(path.suffix)]
-        if pid.isdigit() and not pid_alive(int(pid)):  # left by a killed writer
+        m = own.fullmatch(stale.name)
+        if m and not pid_alive(int(m.group(1))):  # left by a killed writer
             stale.unlink(missing_ok=True)
     tmp = path.with_name(f"{path.stem}.tmp{os.getpid()}{path.suffix}")
     try:

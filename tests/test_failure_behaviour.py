@@ -349,3 +349,21 @@ def test_validate_flags_frames_beyond_the_listed_count(room_copy):
     assert not rep.ok and any("1 files beyond the 4 frames" in p and "0004.exr" in p for p in rep.problems)
 
 
+
+
+def test_a_killed_writers_temporary_files_are_removed_and_a_live_ones_kept(tmp_path):
+    """``staged_file`` removes ``NAME.tmp<pid>SUFFIX`` and what a writer derives from it (the ONNX optimiser's
+    ``NAME.tmp<pid>.opt.onnx``) when ``pid`` has ended, and keeps them while it runs."""
+    from rtdenoise.atomic import staged_file
+
+    ended = subprocess.Popen([sys.executable, "-c", "pass"])
+    ended.wait()
+    stale = [tmp_path / f"a.tmp{ended.pid}.onnx", tmp_path / f"a.tmp{ended.pid}.opt.onnx"]
+    live = [tmp_path / f"a.tmp{os.getppid()}.onnx", tmp_path / f"a.tmp{os.getppid()}.opt.onnx"]
+    other = tmp_path / "a.tmpx.onnx"  # not a writer's name: left alone
+    for p in stale + live + [other]:
+        p.write_bytes(b"x")
+    with staged_file(tmp_path / "a.onnx") as tmp:
+        tmp.write_bytes(b"graph")
+    assert (tmp_path / "a.onnx").read_bytes() == b"graph"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["a.onnx", other.name] + [p.name for p in live])
