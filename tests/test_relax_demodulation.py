@@ -4,8 +4,10 @@ SVGF's factor).
 
 Reprojection and the a-trous mix demodulated values across pixels and remodulate them with another pixel's factor,
 which keeps energy only where a signal is proportional to its factor. On a glossy_gallery render (rough conductors
-before a checkered wall, a dolly camera; 96x96 as val, 8 frames) ReLAX with NRD's factors keeps 0.972 of the
-reference's mean brightness where the noisy input keeps 0.983, and 0.983 with the total albedo. Measured with the
+before a checkered wall, a dolly camera; 96x96 as val, 8 frames) ReLAX with NRD's factors keeps 0.975 of the
+reference's mean brightness with the factors of absent lobes in its supersampled factors (``factor_presence:
+false``) where the noisy input keeps 0.983, 0.978 with them left out (the default: a metal has no diffuse lobe),
+and 0.983 with the total albedo. Measured with the
 firefly clamp off, which clips rare bright samples by design (docs/DENOISERS.md "Firefly clamp"). The default stays
 NRD's: the total factor leaves texture in the signals on the project's renders, which the a-trous blurs
 (tests/test_history_convention.py's static jittered view keeps 0.88 of the reference's high-frequency energy with
@@ -39,9 +41,11 @@ def energy(seq, overrides):
 def test_total_albedo_demodulation_keeps_the_energy_of_a_textured_glossy_scene(gallery):
     noisy = evaluate_frames([gallery.frame(i).color for i in range(len(gallery))], gallery, with_flip=False,
                             regions=False)["mean"]["energy"]
-    total, nrd = energy(gallery, {"nrd_factors": False}), energy(gallery, {})
+    total, nrd = energy(gallery, {"nrd_factors": False}), energy(gallery, {"factor_presence": False})
     assert abs(total - noisy) <= 0.005, f"total-albedo factors: energy {total:.4f}, noisy input {noisy:.4f}"
     assert nrd < noisy - 0.006, f"NRD's per-lobe factors: energy {nrd:.4f}, noisy input {noisy:.4f}"
+    present = energy(gallery, {})
+    assert present > nrd + 0.002, f"with factor_presence: energy {present:.4f}, without {nrd:.4f}"
 
 
 def test_the_default_factors_are_nrd_s_and_the_total_albedo_is_reachable():

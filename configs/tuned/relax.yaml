@@ -43,6 +43,7 @@ params:
   emission_hold_clamp: true
   emission_restart: true
   factor_energy_radius: 32
+  factor_presence: true
   temperature: 0.0
   fallback_3x3: true
   history_at_sample: false

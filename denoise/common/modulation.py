@@ -56,6 +56,12 @@ blended (``emission_sample_hold``, :func:`hold_emission`; docs/DENOISERS.md "Emi
 (the wall's drags it off the emitter) and clamped to this frame's 3x3 min/max. Blended, a lamp smaller than an
 input pixel is clamped to 0 by every frame that misses it and comes back a tenth per hit (small_lights_x2 lost a
 third of its light; glass_shelf_x2 a fifth, through the wall's motion).
+
+With several factors (ReLAX's diffuse and specular) a surface may lack a lobe: a mirror has no diffuse one, a matte
+wall no specular one, and the factor there is a placeholder. With ``factor_presence`` such samples are left out of
+that factor's accumulation (:func:`lobe_presence`): the filtered signal of a mirror's rim already holds the share of
+the wall it sees, and averaging the placeholder into the factor would count that share twice (docs/DENOISERS.md
+"Factors of absent lobes").
 """
 
 from __future__ import annotations
@@ -186,7 +192,8 @@ def surface_read(guide: Guide, prev: PrevGeometry, motion: Tensor, params):
 
 def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor | None, valid: Tensor,
                         hit: Tensor, alpha, box_sigma, emission: EmissionHistory | None = None,
-                        history_mode: str = "bilinear") -> tuple[Tensor, Tensor]:
+                        history_mode: str = "bilinear", presence: list[Tensor] | None = None
+                        ) -> tuple[Tensor, Tensor]:
     """Accumulate ``factors`` (B, C, H, W) over frames (module docstring).
 
     ``previous``: the last call's state (B, C + 1, H, W), or None (first frame, or the scene's channels changed);
@@ -194,7 +201,10 @@ def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor
     (B, 1, H, W) in [0, 1] the filter's reprojection confidence this frame; ``hit`` (B, 1, H, W) 1 on surfaces
     (the box statistics use surface pixels only: background factors are placeholders). ``emission``: the last 3
     channels are emission, treated as :class:`EmissionHistory` says (None: like the others). ``history_mode``: how
-    the history is read at its reprojected position (:func:`read_history`).
+    the history is read at its reprojected position (:func:`read_history`). ``presence``: (B, 1, H, W) per RGB
+    factor (``factors`` then holds those, and the emission only with ``emission``), 1 where this frame's sample
+    has that factor's lobe (:func:`lobe_presence`): a sample without it leaves the factor's history as it is
+    (None: every sample counts).
 
     Returns (factors to remodulate with (B, C, H, W), new state (B, C + 1, H, W): factors and count).
     """
@@ -208,6 +218,10 @@ def supersample_factors(factors: Tensor, previous: Tensor | None, motion: Tensor
     # off it is clamped away although each RGB channel of it lies inside the checker's wide RGB box
     prev = _rgb(box_clamp(_ycocg(warped[:, :-1]), _ycocg(factors), 1, box_sigma, hit))
     a = torch.maximum(1 / n, alpha * torch.ones_like(n))  # alpha: a float or a 0-dim tensor (an ONNX input)
+    if presence is not None:
+        # without the lobe the history is kept, unless there is none to keep (a fresh start takes this frame's)
+        a = torch.cat([(a * (p + (1 - p) * (1 - keep))).expand(-1, 3, -1, -1) for p in presence]
+                      + ([] if emission is None else [a.expand(-1, 3, -1, -1)]), 1)
     out = prev + a * (factors - prev)
     if emission is None:
         return out, torch.cat([out, n], 1)
@@ -306,6 +320,30 @@ def emitter_motion(emission: Tensor, hit: Tensor, motion: Tensor) -> Tensor:
     return motions.gather(0, best.expand(1, -1, 2, -1, -1))[0]
 
 
+PRESENCE_MIN = 1e-3  # a lobe coefficient (albedo, specular albedo) below this reflects nothing worth a factor
+PRESENCE_FLOOR = 0.05  # at output size, the weight of a sample without the lobe in the lobe's reconstruction
+
+
+def lobe_presence(coefficient: Tensor, total: Tensor) -> Tensor:
+    """(B, 1, H, W) 0 where a surface reflects through other lobes only: this lobe's coefficient (B, 3, H, W) (the
+    albedo it reflects with) at most PRESENCE_MIN in every channel while the surface's ``total`` is not (the
+    diffuse lobe of a mirror or a metal, the specular lobe of a matte surface); its factor there is a placeholder and
+    its signal 0. 1 elsewhere, a black surface included: the filters blur its zeros and its neighbours' light into
+    each other on one plane, and that blur keeps the black surface's own small factor (docs/DENOISERS.md "Factors of
+    absent lobes")."""
+    reflects = lambda x: x.amax(1, keepdim=True) > PRESENCE_MIN  # noqa: E731
+    return (reflects(coefficient) | ~reflects(total)).to(coefficient.dtype)
+
+
+def fill_absent(factor: Tensor, present: Tensor, hit: Tensor) -> Tensor:
+    """``factor`` (B, 3, H, W), but on a surface pixel (``hit``) whose lobe is absent (``present`` 0) the mean
+    factor of the surface samples of its 3x3 that have the lobe (none: its own)."""
+    w = present * hit
+    n = box_sum(w, 1)
+    filled = box_sum(factor * w, 1) / n.clamp_min(1e-8)
+    return torch.where((present > 0) | (hit <= 0) | (n <= 0), factor, filled)
+
+
 def samples_inside(out_size: tuple[int, int], jitter: Tensor | None, like: Tensor) -> Tensor:
     """(B, 1, Ho, Wo): 1 where this frame's nearest sample (input pixel i at i + 0.5 + jitter) lies inside the
     output pixel, 0 elsewhere (at 2x one output pixel in four)."""
@@ -377,7 +415,8 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
                         history_ok: Tensor | None = None, illumination_jitter: Tensor | None = None,
                         emission_hold: bool = False, emission_hold_clamp: bool = True,
                         history_mode: str = "bilinear", emission_restart: bool = False,
-                        factor_energy_radius: int = 0) -> tuple[Tensor, Tensor]:
+                        factor_energy_radius: int = 0, presence: list[Tensor] | None = None
+                        ) -> tuple[Tensor, Tensor]:
     """sum_k up(illumination_k) * factor_k + emission, with the factors accumulated at ``out_size`` (module
     docstring): the output (B, 3, Ho, Wo) and the new state (B, 3K + 4, Ho, Wo).
 
@@ -394,14 +433,29 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
     the factors are; ``emission_hold_clamp`` false: without this frame's 3x3 min/max clamp (:func:`hold_emission`).
     ``history_mode``: how the history is read (:func:`read_history`). ``factor_energy_radius`` > 0: the light
     of the illumination times the accumulated factors is kept to that times this frame's factors over windows of
-    that radius (:func:`keep_light`).
+    that radius (:func:`keep_light`). ``presence``: per factor (B, 1, H, W), 1 where the sample has that factor's
+    lobe (:func:`lobe_presence`; None: all): a factor is reconstructed and blended from the samples with its lobe,
+    by the share of them (those without it weigh PRESENCE_FLOOR; the background counts as a factor 0 that every
+    sample has).
     """
     zero = torch.zeros_like(color)
     cur = torch.cat([torch.where(hit > 0, f.clamp_min(eps), zero) for f in factors]
                     + [torch.where(hit > 0, zero if emission is None else emission, color)], 1)
     b, c, h, w = cur.shape
     wo, ho = out_size
-    now, weight, index = reconstruct_at_output(cur, out_size, jitter)
+    k = len(factors)
+    if presence is None:
+        now, weight, index = reconstruct_at_output(cur, out_size, jitter)
+        share = None
+    else:
+        # a sample without the lobe weighs PRESENCE_FLOOR: where the samples with it are far from the output
+        # pixel (their TAAU weight tiny), the pixel keeps the factors of the samples around it
+        p_in = torch.cat([torch.where(hit > 0, p.to(cur.dtype), torch.ones_like(hit)) for p in presence], 1)
+        p3 = torch.repeat_interleave(p_in + PRESENCE_FLOOR * (1 - p_in), 3, 1)
+        both, weight, index = reconstruct_at_output(torch.cat([cur[:, :3 * k] * p3, p3, cur], 1), out_size, jitter)
+        num, share3, now = both[:, :3 * k], both[:, 3 * k:6 * k], both[:, 6 * k:]
+        now = torch.cat([num / share3, now[:, 3 * k:]], 1)  # share3 >= PRESENCE_FLOOR
+        share = share3
     start, e = now, slice(c - 3, c)  # the fresh start; e: the emission (the colour seen on the background)
     if emission_hold:
         # small emitters only: a large light's rim keeps the blend's area average (held: one sample, aliased)
@@ -420,12 +474,17 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
                                 torch.ones_like(weight))
         n = keep * warped[:, -1:].clamp(0, MAX_COUNT) + weight
         lo, hi = box_bounds(_ycocg(cur), 1, box_sigma, torch.ones_like(hit))
-        prev = _rgb(torch.minimum(torch.maximum(_ycocg(warped[:, :-1]), _gather(lo, index, out_size)),
-                                  _gather(hi, index, out_size)))
+        lo, hi = _gather(lo, index, out_size), _gather(hi, index, out_size)
+        if share is not None:  # the reconstruction of the samples with the lobe may lie outside their box
+            y = _ycocg(now)
+            lo, hi = torch.minimum(lo, y), torch.maximum(hi, y)
+        prev = _rgb(torch.minimum(torch.maximum(_ycocg(warped[:, :-1]), lo), hi))
         a = torch.maximum(weight / n.clamp_min(1e-6), alpha * weight)
+        if share is not None:  # a factor moves by the share of this frame's samples that have its lobe
+            a = torch.cat([a * (share + (1 - share) * (1 - keep)), a.expand(-1, c - 3 * k, -1, -1)], 1)
         if emission_restart:  # where the emission changed, towards this frame's reconstruction (a fresh start's value)
-            a_e = torch.maximum(a, emission_change(now[:, e], prev[:, e], _gather(hit, index, out_size)))
-            a = torch.cat([a.expand(-1, c - 3, -1, -1), a_e.expand(-1, 3, -1, -1)], 1)
+            a_e = torch.maximum(a[:, -1:], emission_change(now[:, e], prev[:, e], _gather(hit, index, out_size)))
+            a = torch.cat([a[:, :c - 3].expand(-1, c - 3, -1, -1), a_e.expand(-1, 3, -1, -1)], 1)
         acc = prev + a * (now - prev)
         if emission_hold:
             held = hold_emission(cur[:, e], hit, previous[:, e].to(cur.dtype), m, keep, start[:, e], sample, inside,
@@ -467,8 +526,8 @@ def keep_light(x: Tensor, like: Tensor, hit: Tensor, radius: int) -> Tensor:
 
 def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor | None, color: Tensor, hit: Tensor,
                eps: float, frame: Frame, params, previous: Tensor | None, confidence: Tensor,
-               history_ok: Tensor | None = None, guide: Guide | None = None, prev: PrevGeometry | None = None
-               ) -> tuple[Tensor, Tensor | None]:
+               history_ok: Tensor | None = None, guide: Guide | None = None, prev: PrevGeometry | None = None,
+               presence: list[Tensor] | None = None) -> tuple[Tensor, Tensor | None]:
     """The one way back from the filtered illumination to radiance at the output size, for every method.
 
     ``filtered``: the K denoised illuminations (B, 3, H, W) (SVGF: one; ReLAX: diffuse, specular) and
@@ -481,11 +540,17 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
     branch-free form (``previous`` always given; where not ok, the result equals the first frame's).
     ``guide`` and ``prev`` (this frame's and the previous frame's geometry): the per-surface read of the emission
     history of moving pixels (``emission_surface_motion``; without them every pixel is read as a static one).
+    ``presence``: per factor (B, 1, H, W), where the sample has that factor's lobe (:func:`lobe_presence`), used
+    with ``factor_presence`` (None: every sample has every lobe).
 
     Returns (radiance (B, 3, H_out, W_out), the factors' new state or None without ``supersample_factors``).
     """
     size = output_size(frame)
     supersample = bool(getattr(params, "supersample_factors", False))
+    if not getattr(params, "factor_presence", False):
+        presence = None
+    else:  # a sample without the lobe starts (and, at output size, falls back to) its neighbours' factor
+        factors = [fill_absent(f, p, hit) for f, p in zip(factors, presence)]
     jitter = frame.jitter
     if supersample and not getattr(params, "history_at_sample", True) and previous is not None and jitter is not None:
         # the histories are read at the pixel centres, so once they exist the filtered result stands for the
@@ -499,7 +564,8 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
                                    emission_hold_clamp=bool(getattr(params, "emission_hold_clamp", True)),
                                    history_mode=history_mode(params),
                                    emission_restart=bool(getattr(params, "emission_restart", False)),
-                                   factor_energy_radius=int(getattr(params, "factor_energy_radius", 0)))
+                                   factor_energy_radius=int(getattr(params, "factor_energy_radius", 0)),
+                                   presence=presence)
     state = None
     if supersample:
         current = torch.cat(list(factors) + ([] if emission is None else [emission]), 1)
@@ -514,7 +580,9 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
                 read = surface_read(guide, prev, m, params)
             em = EmissionHistory(params.emission_minmax_box, params.emission_surface_motion, read)
         accumulated, state = supersample_factors(current, previous, frame.motion, confidence, hit, params.factor_alpha,
-                                                 params.factor_box_sigma, em, history_mode(params))
+                                                 params.factor_box_sigma, em, history_mode(params),
+                                                 None if presence is None else
+                                                 [torch.where(hit > 0, p, torch.ones_like(p)) for p in presence])
         split = accumulated.split(3, 1)
         factors, emission = split[:len(factors)], (None if emission is None else split[len(factors)])
     out = filtered[0] * factors[0].clamp_min(eps)

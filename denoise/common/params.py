@@ -81,6 +81,15 @@ def factor_energy_radius_setting():
                    "this project (docs/DENOISERS.md 'Energy of the factors at output size')", (0, 256))
 
 
+def factor_presence_setting(default: bool = True):
+    return setting(default, "the supersampled factors of a lobe accumulate only the samples where the surface has "
+                   "that lobe (a surface that reflects through another lobe only, as a mirror's or a metal's "
+                   "diffuse lobe or a matte surface's specular one, adds nothing to it); the illumination already "
+                   "carries how much of the pixel those cover (false: every sample, so the rim of a mirror counts "
+                   "that cover twice and goes dark)",
+                   "this project (docs/DENOISERS.md 'Factors of absent lobes')")
+
+
 def emission_restart_setting():
     return setting(True, "upscaling (factors at output size): where the emission's 3x3 sum over output pixels "
                    "changed against its history (abs(now - history) / max of both, above 0.65, rescaled to [0, 1]: the "

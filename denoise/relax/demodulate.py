@@ -12,7 +12,7 @@ from rtdenoise.frame import Frame
 from ..common.color import lerp, sanitize_radiance
 from ..common.gbuffer import Guide, make_guide
 from ..common import precision
-from ..common.modulation import divide_by_factor, sanitize_albedo
+from ..common.modulation import divide_by_factor, lobe_presence, sanitize_albedo
 from ..common.taps import Padded
 
 DEMOD_EPS = 1e-3
@@ -31,6 +31,7 @@ class Signals:
     guide: Guide
     dtype: torch.dtype
     compute_dtype: torch.dtype
+    presence: list[Tensor]  # per factor (diffuse, then specular): where the surface has the lobe (lobe_presence)
 
 
 def demodulation_factors(albedo: Tensor, f_env: Tensor, roughness: Tensor, nrd: bool = True
@@ -47,8 +48,16 @@ def demodulation_factors(albedo: Tensor, f_env: Tensor, roughness: Tensor, nrd: 
     the a-trous blurs); on the real-scene split they are not: ReLAX's temporal accumulation alone kept 0.976 of the
     classroom's energy with them, 1.017 with the total factor (docs/DENOISERS.md "ReLAX demodulation").
     """
+    c_d, c_s = lobe_coefficients(albedo, f_env, roughness, nrd)
+    return (lerp(0.02, 1.0, c_d), lerp(0.02, 1.0, c_s)) if nrd else (c_d, c_s)
+
+
+def lobe_coefficients(albedo: Tensor, f_env: Tensor, roughness: Tensor, nrd: bool = True) -> tuple[Tensor, Tensor]:
+    """What the (diffuse, specular) factors of :func:`demodulation_factors` are made of, before NRD's 0.02 floor:
+    (1 - F_env) albedo and F_env lerp(0.1, 1, r) (``nrd``), else albedo + F_env twice. A lobe with coefficient 0
+    reflects nothing, and its factor is the floor (:func:`..common.modulation.lobe_presence`)."""
     if nrd:
-        return lerp(0.02, 1.0, (1 - f_env) * albedo), lerp(0.02, 1.0, f_env * lerp(0.1, 1.0, roughness))
+        return (1 - f_env) * albedo, f_env * lerp(0.1, 1.0, roughness)
     total = albedo + f_env
     return total, total
 
@@ -81,6 +90,7 @@ def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = Tr
     else:
         f_env = torch.full_like(color, 0.04)  # dielectric F0 when the producer gives none
     fd, fs = demodulation_factors(albedo, f_env, rough, nrd_factors)
+    c_d, c_s = lobe_coefficients(albedo, f_env, rough, nrd_factors)
     one = torch.ones_like(color)
     fd, fs = torch.where(hit > 0, fd, one), torch.where(hit > 0, fs, one)
     rest = color if emission is None else (color - emission).clamp_min(0)
@@ -97,4 +107,5 @@ def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = Tr
     return Signals(color, emission, divide_by_factor(diff, fd, DEMOD_EPS),
                    None if spec is None else divide_by_factor(spec, fs, DEMOD_EPS), fd, None if spec is None else fs,
                    hd(frame.diffuse_hitdist), hd(frame.specular_hitdist) if spec is not None else None,
-                   g, dtype, compute_dtype)
+                   g, dtype, compute_dtype, [lobe_presence(c_d, albedo + f_env)]
+                   + ([] if spec is None else [lobe_presence(c_s, albedo + f_env)]))

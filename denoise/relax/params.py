@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from torch import Tensor
 
 from ..common.params import (ParamsBase, emission_hold_clamp_setting, emission_minmax_box_setting,
-                             emission_restart_setting, factor_energy_radius_setting,
+                             emission_restart_setting, factor_energy_radius_setting, factor_presence_setting,
                              factor_history_bicubic_setting,
                              emission_sample_hold_setting,
                              emission_surface_motion_setting, factors_at_output_setting, firefly_ratio_knob,
@@ -111,6 +111,7 @@ class RelaxParams(ParamsBase):
     emission_hold_clamp: bool = emission_hold_clamp_setting()
     emission_restart: bool = emission_restart_setting()
     factor_energy_radius: int = factor_energy_radius_setting()
+    factor_presence: bool = factor_presence_setting()
     temperature: float = setting(0.0, "0: hard reprojection tests; > 0: soft (tuning)", "this project", (0.0, 100.0))
     fallback_3x3: bool = setting(True, "3x3 search when no bilinear tap is valid", "Falcor")
     history_at_sample: bool = setting(False, "read the history where the geometry is read, at this pixel's jittered "

@@ -170,7 +170,7 @@ def filter_and_remodulate(frame: Frame, s: Signals, d_pack: Tensor, s_pack: Tens
     if s_out is not None:
         filtered, factors = filtered + [s_out], factors + [s.specular_factor]
     out, factor_state = remodulate(filtered, factors, s.emission, s.color, g.hit, DEMOD_EPS, frame, params,
-                                   prev_factors, confidence, history_ok, g, prev_geometry)
+                                   prev_factors, confidence, history_ok, g, prev_geometry, s.presence)
     store = storer(s.dtype)
     # the history fed back is the clamped temporal result, not the a-trous output (NRD)
     new_state = RelaxState(store(stored(d_pack)), None if spec_res is None else store(stored(spec_res[0])),
