@@ -55,6 +55,12 @@ def test_presence_is_absent_only_where_another_lobe_reflects():
     c_d = torch.tensor([0.7, 0.0, 0.0]).view(1, 1, 1, 3).expand(1, 3, 1, 3)
     total = torch.tensor([0.7, 1.0, 0.0]).view(1, 1, 1, 3).expand(1, 3, 1, 3)
     assert lobe_presence(c_d, total).flatten().tolist() == [1.0, 0.0, 1.0]
+    assert lobe_presence(c_d, total, torch.zeros(1, 3, 1, 3)).flatten().tolist() == [1.0, 0.0, 1.0]
+    # a signal that holds light where the coefficient says none (no diffuse/specular split): present
+    assert lobe_presence(c_d, total, torch.ones(1, 3, 1, 3)).flatten().tolist() == [1.0, 1.0, 1.0]
     factor = torch.tensor([0.7, 0.02, 0.02]).view(1, 1, 1, 3).expand(1, 3, 1, 3)
     filled = fill_absent(factor, lobe_presence(c_d, total), torch.ones(1, 1, 1, 3))
-    assert torch.allclose(filled[0, :, 0], torch.tensor([[0.7, 0.36, 0.02]] * 3))  # the mirror: its 3x3's present mean
+    # the mirror: towards the mean of its 3x3's samples with the lobe (the matte 0.7 and the black 0.02) by the
+    # square root of their share of the box (2 of 9)
+    m = 0.02 + (0.36 - 0.02) * (2 / 9) ** 0.5
+    assert torch.allclose(filled[0, :, 0], torch.tensor([[0.7, m, 0.02]] * 3))

@@ -84,14 +84,12 @@ def test_an_unchanged_view_is_a_fixed_point_and_a_switched_off_emitter_goes_dark
 def state_factors_now(method, f):
     """This frame's own factors, packed as the method packs them (ReLAX's with ``factor_presence``: a lobe the
     surface lacks takes the factor of the 3x3 samples that have it, denoise/common/modulation.py ``fill_absent``)."""
-    from rtdenoise.denoise.common.modulation import demodulate, fill_absent
+    from rtdenoise.denoise.common.modulation import demodulate
     from rtdenoise.denoise.relax.demodulate import demodulate_signals
 
     if method == "relax":
-        s = demodulate_signals(f, 65504.0)
-        own = [s.diffuse_factor] + ([] if s.specular_factor is None else [s.specular_factor])
-        own = [fill_absent(t, p, s.guide.hit) for t, p in zip(own, s.presence)]
-        return [torch.cat(own + ([] if s.emission is None else [s.emission]), 1)]
+        s = demodulate_signals(f, 65504.0, fill_factors=True)
+        return [torch.cat([t for t in (s.diffuse_factor, s.specular_factor, s.emission) if t is not None], 1)]
     d = demodulate(f, 65504.0, 1e-3, specular_in_albedo=True)
     return [d.factor if d.emission is None else torch.cat([d.factor, d.emission], 1)]
 

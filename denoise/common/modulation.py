@@ -324,23 +324,30 @@ PRESENCE_MIN = 1e-3  # a lobe coefficient (albedo, specular albedo) below this r
 PRESENCE_FLOOR = 0.05  # at output size, the weight of a sample without the lobe in the lobe's reconstruction
 
 
-def lobe_presence(coefficient: Tensor, total: Tensor) -> Tensor:
+def lobe_presence(coefficient: Tensor, total: Tensor, signal: Tensor | None = None) -> Tensor:
     """(B, 1, H, W) 0 where a surface reflects through other lobes only: this lobe's coefficient (B, 3, H, W) (the
     albedo it reflects with) at most PRESENCE_MIN in every channel while the surface's ``total`` is not (the
-    diffuse lobe of a mirror or a metal, the specular lobe of a matte surface); its factor there is a placeholder and
-    its signal 0. 1 elsewhere, a black surface included: the filters blur its zeros and its neighbours' light into
-    each other on one plane, and that blur keeps the black surface's own small factor (docs/DENOISERS.md "Factors of
-    absent lobes")."""
+    diffuse lobe of a mirror or a metal, the specular lobe of a matte surface), and the lobe's ``signal`` (B, 3, H, W;
+    None: not tested) is 0 there; its factor is then a placeholder. 1 elsewhere: a black surface (the filters blur
+    its zeros and its neighbours' light into each other on one plane, and that blur keeps the black surface's own
+    small factor), and a sample whose signal holds light although its coefficient says none (a producer without the
+    diffuse/specular split puts every lobe's light in one signal) (docs/DENOISERS.md "Factors of absent lobes")."""
     reflects = lambda x: x.amax(1, keepdim=True) > PRESENCE_MIN  # noqa: E731
-    return (reflects(coefficient) | ~reflects(total)).to(coefficient.dtype)
+    present = reflects(coefficient) | ~reflects(total)
+    if signal is not None:
+        present = present | (signal.amax(1, keepdim=True) > 0)
+    return present.to(coefficient.dtype)
 
 
-def fill_absent(factor: Tensor, present: Tensor, hit: Tensor) -> Tensor:
-    """``factor`` (B, 3, H, W), but on a surface pixel (``hit``) whose lobe is absent (``present`` 0) the mean
-    factor of the surface samples of its 3x3 that have the lobe (none: its own)."""
-    w = present * hit
+def fill_absent(factor: Tensor, present: Tensor, hit: Tensor, source: Tensor | None = None) -> Tensor:
+    """``factor`` (B, 3, H, W), but on a surface pixel (``hit``) whose lobe is absent (``present`` 0) moved towards
+    the mean factor of the surface samples of its 3x3 that have the lobe (``source``, default ``present``) by the
+    square root of their share of the 3x3 (none: its own). Not the whole way: light the filters leak into the absent
+    lobe of a pixel shows at that factor (with the whole way, 20 fireflies injected into the conformance room's
+    diffuse signal changed 1.001 % of its pixels, tests/test_denoise_stability.py asks 1 %)."""
+    w = (present if source is None else source) * hit
     n = box_sum(w, 1)
-    filled = box_sum(factor * w, 1) / n.clamp_min(1e-8)
+    filled = factor + (box_sum(factor * w, 1) / n.clamp_min(1e-8) - factor) * torch.sqrt(n / 9)
     return torch.where((present > 0) | (hit <= 0) | (n <= 0), factor, filled)
 
 
@@ -549,8 +556,6 @@ def remodulate(filtered: list[Tensor], factors: list[Tensor], emission: Tensor |
     supersample = bool(getattr(params, "supersample_factors", False))
     if not getattr(params, "factor_presence", False):
         presence = None
-    else:  # a sample without the lobe starts (and, at output size, falls back to) its neighbours' factor
-        factors = [fill_absent(f, p, hit) for f, p in zip(factors, presence)]
     jitter = frame.jitter
     if supersample and not getattr(params, "history_at_sample", True) and previous is not None and jitter is not None:
         # the histories are read at the pixel centres, so once they exist the filtered result stands for the

@@ -12,7 +12,7 @@ from rtdenoise.frame import Frame
 from ..common.color import lerp, sanitize_radiance
 from ..common.gbuffer import Guide, make_guide
 from ..common import precision
-from ..common.modulation import divide_by_factor, lobe_presence, sanitize_albedo
+from ..common.modulation import divide_by_factor, fill_absent, lobe_presence, sanitize_albedo
 from ..common.taps import Padded
 
 DEMOD_EPS = 1e-3
@@ -71,7 +71,8 @@ def reconstruct_hitdist(hitdist: Tensor, hit: Tensor) -> Tensor:
     return torch.where(valid > 0, hitdist, s / n.clamp_min(1)) * hit
 
 
-def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = True) -> Signals:
+def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = True, fill_factors: bool = False
+                       ) -> Signals:
     """Read the frame into ReLAX's signals (``nrd_factors``: :func:`demodulation_factors`). Without ``specular``
     (contents.specular false) the diffuse signal is colour minus emission and the whole specular path is skipped."""
     frame.require("color", "depth", "normal", "position")
@@ -90,7 +91,6 @@ def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = Tr
     else:
         f_env = torch.full_like(color, 0.04)  # dielectric F0 when the producer gives none
     fd, fs = demodulation_factors(albedo, f_env, rough, nrd_factors)
-    c_d, c_s = lobe_coefficients(albedo, f_env, rough, nrd_factors)
     one = torch.ones_like(color)
     fd, fs = torch.where(hit > 0, fd, one), torch.where(hit > 0, fs, one)
     rest = color if emission is None else (color - emission).clamp_min(0)
@@ -101,11 +101,19 @@ def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = Tr
             rest - spec).clamp_min(0)
     else:
         diff = rest
+    # where a lobe is absent (its signal 0) its factor is a placeholder: take the lobe's factor of the 3x3 samples
+    # whose surface has it, so a pixel starting afresh on a mirror's rim starts from the wall's (factor_presence)
+    c_d, c_s = lobe_coefficients(albedo, f_env, rough, nrd_factors)
+    total = albedo + f_env
+    present = [lobe_presence(c_d, total, diff)] + ([] if spec is None else [lobe_presence(c_s, total, spec)])
+    if fill_factors:
+        fd = fill_absent(fd, present[0], hit, lobe_presence(c_d, total))
+        if spec is not None:
+            fs = fill_absent(fs, present[1], hit, lobe_presence(c_s, total))
     def hd(t):
         return None if t is None else reconstruct_hitdist(
             torch.nan_to_num(t.to(compute_dtype), nan=0.0, posinf=0.0, neginf=0.0).clamp_min(0), hit)
     return Signals(color, emission, divide_by_factor(diff, fd, DEMOD_EPS),
                    None if spec is None else divide_by_factor(spec, fs, DEMOD_EPS), fd, None if spec is None else fs,
                    hd(frame.diffuse_hitdist), hd(frame.specular_hitdist) if spec is not None else None,
-                   g, dtype, compute_dtype, [lobe_presence(c_d, albedo + f_env)]
-                   + ([] if spec is None else [lobe_presence(c_s, albedo + f_env)]))
+                   g, dtype, compute_dtype, present)

@@ -67,7 +67,7 @@ def step(frame: Frame, state: RelaxState | None, params: RelaxParams, branch_fre
     """
     if not branch_free:
         check_frame(frame, "relax.step", "depth", "normal", "position")
-    s = demodulate_signals(frame, params.max_radiance, params.nrd_factors)
+    s = demodulate_signals(frame, params.max_radiance, params.nrd_factors, params.factor_presence)
     state, ok = guard_history(state, frame, branch_free)
     histories = None if state is None else reproject_histories(frame, s, state, params)
     s = clamp_signal_fireflies(s, histories, params, ok, samples_per_pixel(frame))
