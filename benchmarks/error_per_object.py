@@ -2,8 +2,9 @@
 
 For one sequence and each method spec (``METHOD`` or ``METHOD:KEY=VALUE,KEY=VALUE``, parameter overrides), prints
 the squared error of the tonemapped output x / (1 + x) against the reference, summed over the sequence's frames
-per ``object_id`` of the pixel (at 2x the input's ids, nearest-upsampled), with each object's mean roughness,
-albedo and specular albedo, so a loss on a mirror or a glass sphere shows as such.
+per ``object_id`` of the pixel (at 2x the input's ids, nearest-upsampled), and each object's share of the
+reference's light and mean output / mean reference there, with each object's mean roughness, albedo and specular
+albedo, so a loss on a mirror or a glass sphere, or an excess on an emitter, shows as such.
 
     python benchmarks/error_per_object.py out/data/val96/mirror_glass_x1 relax relax:factor_presence=false svgf
 """
@@ -59,14 +60,19 @@ def main() -> None:
     for spec in a.methods:
         method, over = parse_spec(spec)
         frames, _ = run_method(method, seq, overrides=over)
-        err: collections.Counter = collections.Counter()
+        err, light, ref_light = collections.Counter(), collections.Counter(), collections.Counter()
         for i, (_, out, _) in enumerate(frames):
             ref = seq.reference(i).color
             e = ((tonemap(out) - tonemap(ref)) ** 2).sum(1)[0]
             ids = object_ids(seq, i, tuple(out.shape[-2:]))
             for o in ids.unique().tolist():
-                err[o] += float(e[ids == o].sum())
-        per = ", ".join(f"{o}: {v:.1f}" for o, v in sorted(err.items()))
+                m = ids == o
+                err[o] += float(e[m].sum())
+                light[o] += float(out.mean(1)[0][m].sum())
+                ref_light[o] += float(ref.mean(1)[0][m].sum())
+        total = sum(ref_light.values())
+        per = ", ".join(f"{o}: {v:.1f} (light {ref_light[o] / total:.3f}, output / reference "
+                        f"{light[o] / max(ref_light[o], 1e-12):.3f})" for o, v in sorted(err.items()))
         print(f"{spec}: {per}; total {sum(err.values()):.1f}", flush=True)
 
 

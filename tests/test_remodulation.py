@@ -88,7 +88,7 @@ def state_factors_now(method, f):
     from rtdenoise.denoise.relax.demodulate import demodulate_signals
 
     if method == "relax":
-        s = demodulate_signals(f, 65504.0, fill_factors=True)
+        s = demodulate_signals(f, 65504.0, factor_presence=True)
         return [torch.cat([t for t in (s.diffuse_factor, s.specular_factor, s.emission) if t is not None], 1)]
     d = demodulate(f, 65504.0, 1e-3, specular_in_albedo=True)
     return [d.factor if d.emission is None else torch.cat([d.factor, d.emission], 1)]

@@ -460,9 +460,8 @@ def remodulate_at_output(illuminations: list[Tensor], factors: list[Tensor], emi
         p_in = torch.cat([torch.where(hit > 0, p.to(cur.dtype), torch.ones_like(hit)) for p in presence], 1)
         p3 = torch.repeat_interleave(p_in + PRESENCE_FLOOR * (1 - p_in), 3, 1)
         both, weight, index = reconstruct_at_output(torch.cat([cur[:, :3 * k] * p3, p3, cur], 1), out_size, jitter)
-        num, share3, now = both[:, :3 * k], both[:, 3 * k:6 * k], both[:, 6 * k:]
-        now = torch.cat([num / share3, now[:, 3 * k:]], 1)  # share3 >= PRESENCE_FLOOR
-        share = share3
+        num, share, now = both[:, :3 * k], both[:, 3 * k:6 * k], both[:, 6 * k:]
+        now = torch.cat([num / share, now[:, 3 * k:]], 1)  # share >= PRESENCE_FLOOR
     start, e = now, slice(c - 3, c)  # the fresh start; e: the emission (the colour seen on the background)
     if emission_hold:
         # small emitters only: a large light's rim keeps the blend's area average (held: one sample, aliased)

@@ -31,7 +31,8 @@ class Signals:
     guide: Guide
     dtype: torch.dtype
     compute_dtype: torch.dtype
-    presence: list[Tensor]  # per factor (diffuse, then specular): where the surface has the lobe (lobe_presence)
+    # per factor (diffuse, then specular): where the surface has the lobe (lobe_presence); None without factor_presence
+    presence: list[Tensor] | None
 
 
 def demodulation_factors(albedo: Tensor, f_env: Tensor, roughness: Tensor, nrd: bool = True
@@ -48,7 +49,11 @@ def demodulation_factors(albedo: Tensor, f_env: Tensor, roughness: Tensor, nrd: 
     the a-trous blurs); on the real-scene split they are not: ReLAX's temporal accumulation alone kept 0.976 of the
     classroom's energy with them, 1.017 with the total factor (docs/DENOISERS.md "ReLAX demodulation").
     """
-    c_d, c_s = lobe_coefficients(albedo, f_env, roughness, nrd)
+    return factors_of(*lobe_coefficients(albedo, f_env, roughness, nrd), nrd)
+
+
+def factors_of(c_d: Tensor, c_s: Tensor, nrd: bool) -> tuple[Tensor, Tensor]:
+    """The factors of :func:`lobe_coefficients`: NRD's 0.02 floor (``nrd``), else the coefficients themselves."""
     return (lerp(0.02, 1.0, c_d), lerp(0.02, 1.0, c_s)) if nrd else (c_d, c_s)
 
 
@@ -71,7 +76,7 @@ def reconstruct_hitdist(hitdist: Tensor, hit: Tensor) -> Tensor:
     return torch.where(valid > 0, hitdist, s / n.clamp_min(1)) * hit
 
 
-def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = True, fill_factors: bool = False
+def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = True, factor_presence: bool = False
                        ) -> Signals:
     """Read the frame into ReLAX's signals (``nrd_factors``: :func:`demodulation_factors`). Without ``specular``
     (contents.specular false) the diffuse signal is colour minus emission and the whole specular path is skipped."""
@@ -90,7 +95,8 @@ def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = Tr
         f_env = sanitize_albedo(frame.specular_albedo.to(compute_dtype))
     else:
         f_env = torch.full_like(color, 0.04)  # dielectric F0 when the producer gives none
-    fd, fs = demodulation_factors(albedo, f_env, rough, nrd_factors)
+    c_d, c_s = lobe_coefficients(albedo, f_env, rough, nrd_factors)
+    fd, fs = factors_of(c_d, c_s, nrd_factors)
     one = torch.ones_like(color)
     fd, fs = torch.where(hit > 0, fd, one), torch.where(hit > 0, fs, one)
     rest = color if emission is None else (color - emission).clamp_min(0)
@@ -101,14 +107,15 @@ def demodulate_signals(frame: Frame, max_radiance: float, nrd_factors: bool = Tr
             rest - spec).clamp_min(0)
     else:
         diff = rest
-    # where a lobe is absent (its signal 0) its factor is a placeholder: take the lobe's factor of the 3x3 samples
-    # whose surface has it, so a pixel starting afresh on a mirror's rim starts from the wall's (factor_presence)
-    c_d, c_s = lobe_coefficients(albedo, f_env, rough, nrd_factors)
-    total = albedo + f_env
-    present = [lobe_presence(c_d, total, diff)] + ([] if spec is None else [lobe_presence(c_s, total, spec)])
-    if fill_factors:
+    present = None
+    if factor_presence:
+        # where a lobe is absent (its signal 0) its factor is a placeholder: moved towards the lobe's factor of the
+        # 3x3 samples whose surface has it, so a pixel starting afresh on a mirror's rim starts near the wall's
+        total = albedo + f_env
+        present = [lobe_presence(c_d, total, diff)]
         fd = fill_absent(fd, present[0], hit, lobe_presence(c_d, total))
         if spec is not None:
+            present.append(lobe_presence(c_s, total, spec))
             fs = fill_absent(fs, present[1], hit, lobe_presence(c_s, total))
     def hd(t):
         return None if t is None else reconstruct_hitdist(
